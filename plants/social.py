@@ -1,0 +1,82 @@
+"""Social positioning: a robot that learns where a person wants to be followed (Ch. 3, 5, 6).
+
+State
+    ``x = p``, the robot's position in the human frame (mm): the person at the origin,
+    facing +x, so +y is their left. The map is ``±1500 mm`` on both axes (3.1).
+Control
+    ``y``, the displacement asked for in one time step (mm), at most ``K`` per axis.
+    ``K = 500 mm/s`` (5.3.2, "a safe robot speed") and the time step is ``dt = 1 s``, so the
+    limit is 500 mm per step: the thesis gives no step, but calls a 5 mm oscillation "1% of
+    the output limit", which fixes the limit at 500 mm per step.
+Dynamics
+    Ideal kinematics, ``p[k+1] = p[k] + y[k]`` (5-5): the robot does what it is told. At the
+    edge of the allowed region the robot stops at the wall.
+Reward
+    A :class:`~plants.preference.Preference`, quantised into reward steps.
+Inverse model
+    ``h(x, dx) = dx`` (8.2.1): the control that moves the robot by ``dx`` is ``dx``.
+Parameters
+    ``preference``, ``limit_mm`` (K per step), ``map_mm`` (half-width of the map),
+    ``dt`` (seconds per step, for converting speeds).
+Source in the thesis
+    Chapters 3.1 and 5.2; equations 5-5, 5-6, 5-7 and 8.2.1.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from plants.preference import Preference, load_preference
+from uwl.checks import FloatArray
+from uwl.plant import Plant
+
+SPEED_LIMIT_MM_S = 500.0
+TIME_STEP_S = 1.0
+MAP_HALF_WIDTH_MM = 1500.0
+MEMORY_RESOLUTION = 60  # 60 x 60 cells of 50 mm (5.2)
+
+
+class SocialPositioning(Plant):
+    """The social positioning plant with ideal kinematics.
+
+    Parameters
+    ----------
+    preference
+        The person's reward surface, or the name or TOML path of one.
+    limit_mm
+        K, the most the robot moves along each axis in one step (mm).
+    map_mm
+        Half-width of the square map (mm).
+    dt
+        The time step (s); ``limit_mm / dt`` is the speed limit.
+    """
+
+    memory_resolution = MEMORY_RESOLUTION
+
+    def __init__(self, preference: Preference | str = "one-peak",
+                 limit_mm: float = SPEED_LIMIT_MM_S * TIME_STEP_S,
+                 map_mm: float = MAP_HALF_WIDTH_MM, dt: float = TIME_STEP_S):
+        pref = load_preference(preference) if isinstance(preference, str) else preference
+        super().__init__([-map_mm, -map_mm], [map_mm, map_mm], [limit_mm, limit_mm])
+        self.preference = pref
+        self.dt = float(dt)
+        self._region = pref.region.clip(self.state_low, self.state_high)
+
+    def g(self, y: FloatArray, x: FloatArray) -> FloatArray:
+        """p[k+1] - p[k] = y (5-5)."""
+        return np.asarray(y, dtype=np.float64).copy()
+
+    def h(self, x: FloatArray, dx: FloatArray) -> FloatArray:
+        """h(p, dp) = dp (8.2.1)."""
+        return np.asarray(dx, dtype=np.float64).copy()
+
+    def reward(self, x: FloatArray) -> float:
+        """The preference's reward at ``x``."""
+        return float(self.preference.reward(x))
+
+    def bounds(self) -> tuple[FloatArray, FloatArray]:
+        """The preference's region within the map."""
+        return self._region
+
+    def __repr__(self) -> str:
+        return f"SocialPositioning(preference={self.preference.name!r})"

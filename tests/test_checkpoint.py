@@ -1,0 +1,227 @@
+"""Tests for checkpoints: :meth:`uwl.Learner.save`, :meth:`uwl.Learner.load` and
+:mod:`uwl.checkpoint`.
+
+A learner saved, loaded and continued must match, number for number, one that never
+stopped; the file is a pickle-free NPZ written atomically; bad files raise
+:class:`uwl.UwlInputError`.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from plants.social import SocialPositioning
+from uwl import ClickTeacher, Learner, LearnerConfig, RewardTeacher, UwlInputError
+from uwl.checkpoint import META_KEY, read_checkpoint, write_checkpoint
+from uwl.plant import Plant
+
+START = [-400.0, 700.0]
+
+
+@pytest.mark.parametrize("config", [LearnerConfig(), LearnerConfig(system="A"),
+                                    LearnerConfig(system="R", epoch="batched"),
+                                    LearnerConfig(binary_feedback=True),
+                                    LearnerConfig(exploration=0.3, exploration_after=1,
+                                                  replace_ties=True)],
+                         ids=["AR", "A", "R-batched", "clicks", "exploring"])
+def test_continued_learner_matches_one_that_never_stopped(
+        social: SocialPositioning, tmp_path: Path, drive, assert_same_state,
+        assert_same_measurement, config: LearnerConfig) -> None:
+    teacher = ClickTeacher(social.reward) if config.binary_feedback else \
+        RewardTeacher(social.reward)
+    steady = Learner(social, config, seed=11)
+    stopped = Learner(social, config, seed=11)
+    _, _, x_steady = drive(steady, social, teacher, START, 15)
+    _, _, x_stop = drive(stopped, social, teacher, START, 15)
+    path = tmp_path / "learner.npz"
+    stopped.save(path)
+    resumed = Learner.load(path, social)
+    assert_same_state(stopped.state_dict(), resumed.state_dict())
+    assert len(resumed.memory) > 0 and resumed.step == 15
+    ya, ma, xa = drive(steady, social, teacher, x_steady, 15)
+    yb, mb, xb = drive(resumed, social, teacher, x_stop, 15)
+    for a, b in zip(ya, yb, strict=True):
+        assert np.array_equal(a, b)
+    for a, b in zip(ma, mb, strict=True):
+        assert_same_measurement(a, b)
+    assert np.array_equal(xa, xb)
+    assert np.array_equal(steady.output([[0.0, 0.0], [-900.0, 600.0]]),
+                          resumed.output([[0.0, 0.0], [-900.0, 600.0]]))
+    assert steady.memory.updates == resumed.memory.updates
+    assert_same_state(steady.state_dict(), resumed.state_dict())
+
+
+def test_exploration_noise_continues_after_loading(social: SocialPositioning,
+                                                  tmp_path: Path) -> None:
+    """In the flat area a move differs from the network's output only by exploration noise:
+    the RNG and the exploration counters must come back from the file for it to go on."""
+    cfg = LearnerConfig(exploration=0.2, exploration_after=1)
+
+    def flat_steps(learner: Learner, x: np.ndarray, steps: int
+                   ) -> tuple[list[np.ndarray], list[bool], np.ndarray]:
+        ys, noisy = [], []
+        for _ in range(steps):
+            y = learner.act(x)
+            noisy.append(not np.array_equal(y, learner.output([x])[0]))
+            x_next, _ = social.step(x, y)
+            learner.observe(x, y, x_next, 0.0)
+            ys.append(y)
+            x = np.clip(x_next, 800.0, 1200.0)  # stay on the flat area
+        return ys, noisy, x
+
+    steady, stopped = Learner(social, cfg, seed=4), Learner(social, cfg, seed=4)
+    x0 = np.array([1000.0, 1000.0])
+    _, noisy_before, xa = flat_steps(steady, x0, 5)
+    _, _, xb = flat_steps(stopped, x0, 5)
+    stopped.save(tmp_path / "c.npz")
+    resumed = Learner.load(tmp_path / "c.npz", social)
+    assert resumed.quiet == stopped.quiet
+    ya, noisy_after, _ = flat_steps(steady, xa, 10)
+    yb, _, _ = flat_steps(resumed, xb, 10)
+    assert all(np.array_equal(a, b) for a, b in zip(ya, yb, strict=True))
+    assert any(noisy_before) and any(noisy_after)  # there was noise to reproduce
+
+
+def test_fresh_learner_round_trips(social: SocialPositioning, tmp_path: Path,
+                                   assert_same_state) -> None:
+    learner = Learner(social, seed=2)
+    learner.save(tmp_path / "fresh.npz")
+    assert_same_state(learner.state_dict(), Learner.load(tmp_path / "fresh.npz",
+                                                         social).state_dict())
+
+
+def test_file_is_a_pickle_free_npz(social: SocialPositioning, tmp_path: Path, drive) -> None:
+    learner = Learner(social, seed=3)
+    drive(learner, social, RewardTeacher(social.reward), START, 5)
+    path = tmp_path / "c.npz"
+    learner.save(path)
+    with np.load(path, allow_pickle=False) as data:
+        arrays = {k: data[k] for k in data.files}  # reading every array needs no pickle
+    assert META_KEY in arrays
+    assert {"net_W1", "net_b1", "net_W2", "net_b2", "mem_cells", "window_states"} <= set(arrays)
+    assert all(a.dtype != object for a in arrays.values())
+    meta, _ = read_checkpoint(path)
+    assert meta["step"] == 5 and meta["format"] == 1
+
+
+def test_saving_leaves_no_temporary_files(social: SocialPositioning, tmp_path: Path) -> None:
+    learner = Learner(social, seed=0)
+    path = tmp_path / "c.npz"
+    learner.save(path)
+    learner.observe([-550.0, 600.0], [-350.0, 0.0], [-900.0, 600.0], 0.3)
+    learner.save(path)  # overwrite in place
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.npz"]
+    assert Learner.load(path, social).step == 1
+
+
+def test_a_failed_save_keeps_the_old_file(social: SocialPositioning, tmp_path: Path,
+                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    learner = Learner(social, seed=0)
+    path = tmp_path / "c.npz"
+    learner.save(path)
+    old = path.read_bytes()
+    learner.observe([-550.0, 600.0], [-350.0, 0.0], [-900.0, 600.0], 0.3)
+
+    def broken_replace(src: object, dst: object) -> None:
+        raise OSError("disk pulled out")
+
+    monkeypatch.setattr(os, "replace", broken_replace)
+    with pytest.raises(OSError, match="disk pulled out"):
+        learner.save(path)
+    monkeypatch.undo()
+    assert path.read_bytes() == old
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.npz"]
+
+
+def test_save_creates_missing_folders(social: SocialPositioning, tmp_path: Path) -> None:
+    path = tmp_path / "a" / "b" / "c.npz"
+    Learner(social).save(path)
+    assert path.is_file()
+
+
+def test_missing_file_raises(social: SocialPositioning, tmp_path: Path) -> None:
+    with pytest.raises(UwlInputError, match=r"nothing\.npz"):
+        Learner.load(tmp_path / "nothing.npz", social)
+
+
+def test_junk_file_raises(social: SocialPositioning, tmp_path: Path) -> None:
+    path = tmp_path / "junk.npz"
+    path.write_bytes(b"this is not a checkpoint\n" * 20)
+    with pytest.raises(UwlInputError, match=r"junk\.npz"):
+        Learner.load(path, social)
+
+
+def test_npz_without_header_raises(social: SocialPositioning, tmp_path: Path) -> None:
+    path = tmp_path / "plain.npz"
+    np.savez(path, a=np.zeros(3))
+    with pytest.raises(UwlInputError, match="header"):
+        Learner.load(path, social)
+
+
+def test_wrong_format_raises(social: SocialPositioning, tmp_path: Path) -> None:
+    path = tmp_path / "future.npz"
+    meta, arrays = Learner(social).state_dict()
+    meta["format"] = 99
+    write_checkpoint(path, meta, arrays)
+    with pytest.raises(UwlInputError, match="99"):
+        Learner.load(path, social)
+
+
+def test_other_plant_box_raises(social: SocialPositioning, tmp_path: Path) -> None:
+    path = tmp_path / "c.npz"
+    Learner(social).save(path)
+    with pytest.raises(UwlInputError, match="state_low"):
+        Learner.load(path, SocialPositioning(map_mm=1000.0))
+    with pytest.raises(UwlInputError, match="control_limit"):
+        Learner.load(path, SocialPositioning(limit_mm=300.0))
+
+
+def test_reserved_array_name_is_refused(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match=META_KEY):
+        write_checkpoint(tmp_path / "x.npz", {}, {META_KEY: np.zeros(1)})
+
+
+def test_truncated_file_raises(social: SocialPositioning, tmp_path: Path) -> None:
+    path = tmp_path / "c.npz"
+    Learner(social).save(path)
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    with pytest.raises(UwlInputError, match=r"c\.npz"):
+        Learner.load(path, social)
+
+
+def test_corrupted_member_raises(social: SocialPositioning, tmp_path: Path) -> None:
+    path = tmp_path / "c.npz"
+    Learner(social).save(path)
+    data = bytearray(path.read_bytes())
+    data[100] ^= 0xFF  # inside the first compressed member
+    path.write_bytes(bytes(data))
+    with pytest.raises(UwlInputError, match=r"c\.npz"):
+        Learner.load(path, social)
+
+
+class Line(Plant):
+    """A 1-D plant whose box and limit equal the social plant's first axis."""
+
+    def __init__(self) -> None:
+        super().__init__([-1500.0], [1500.0], [500.0])
+
+    def g(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
+        return np.asarray(y, dtype=np.float64)
+
+    def h(self, x: np.ndarray, dx: np.ndarray) -> np.ndarray:
+        return np.asarray(dx, dtype=np.float64)
+
+    def reward(self, x: np.ndarray) -> float:
+        return 0.0
+
+
+def test_plant_of_another_dimension_raises(social: SocialPositioning, tmp_path: Path) -> None:
+    path = tmp_path / "c.npz"
+    Learner(social).save(path)
+    with pytest.raises(UwlInputError):
+        Learner.load(path, Line())

@@ -1,0 +1,284 @@
+"""Tests for :mod:`uwl.memory`: the quantised grid and the data-selection rules.
+
+Rules 8-6 and 8-7 (reward-gain checked) and 6-3, 6-4 (binary, latest wins) are checked
+with hand-worked numbers and with hypothesis properties over random move sequences.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from uwl import UwlInputError
+from uwl.memory import TrainingMemory, Update
+
+
+def small_memory() -> TrainingMemory:
+    """A 10 x 10 grid over [0, 100]^2: cells are 10 wide, two control axes."""
+    return TrainingMemory([0.0, 0.0], [100.0, 100.0], 10, 2)
+
+
+# -- the grid -------------------------------------------------------------------------------
+def test_cell_and_centre_by_hand() -> None:
+    mem = small_memory()
+    # width = 100 / 10 = 10; [12, 37] -> floor(1.2), floor(3.7) = (1, 3), centre [15, 35]
+    assert mem.cell(np.array([12.0, 37.0])) == (1, 3)
+    assert np.array_equal(mem.centre((1, 3)), [15.0, 35.0])
+    # the box corners: [0, 0] -> (0, 0); [100, 100] is on the edge and belongs to (9, 9)
+    assert mem.cell(np.array([0.0, 0.0])) == (0, 0)
+    assert mem.cell(np.array([100.0, 100.0])) == (9, 9)
+    assert np.array_equal(mem.centre((9, 9)), [95.0, 95.0])
+    assert np.array_equal(mem.width, [10.0, 10.0])
+
+
+def test_bad_resolution_raises() -> None:
+    with pytest.raises(UwlInputError, match="resolution"):
+        TrainingMemory([0.0], [1.0], 0, 1)
+
+
+def test_empty_memory_reads_zero() -> None:
+    mem = small_memory()
+    assert len(mem) == 0
+    assert mem.gain((3, 3)) == 0.0
+    assert mem.target((3, 3)) is None
+    centres, targets = mem.patterns()
+    assert centres.shape == (0, 2) and targets.shape == (0, 2)
+
+
+@st.composite
+def box_and_point(draw: st.DrawFn) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    n = draw(st.integers(1, 3))
+    low = np.array(draw(st.lists(st.floats(-1e4, 1e4), min_size=n, max_size=n)))
+    span = np.array(draw(st.lists(st.floats(1e-2, 1e4), min_size=n, max_size=n)))
+    res = np.array(draw(st.lists(st.integers(1, 80), min_size=n, max_size=n)))
+    frac = np.array(draw(st.lists(st.floats(0.0, 1.0), min_size=n, max_size=n)))
+    high = low + span
+    x = np.clip(low + frac * span, low, high)
+    return low, high, res, x
+
+
+@settings(max_examples=300, deadline=None)
+@given(box_and_point())
+def test_cell_is_the_nearest_centre(case: tuple[np.ndarray, ...]) -> None:
+    low, high, res, x = case
+    mem = TrainingMemory(low, high, res, 1)
+    cell = mem.cell(x)
+    assert all(0 <= c < r for c, r in zip(cell, res, strict=True))
+    centre = mem.centre(cell)
+    tol = 1e-9 * np.maximum(np.abs(high) + np.abs(low), 1.0)
+    assert np.all(np.abs(x - centre) <= mem.width / 2 + tol)
+
+
+# -- rule 8-6 ---------------------------------------------------------------------------------
+def test_primary_rule_8_6_by_hand() -> None:
+    mem = small_memory()
+    x = np.array([12.0, 37.0])  # cell (1, 3)
+    # Δrt starts at 0: ΔR = 0.2 > 0, so μt = y = [5, -5] and Δrt = 0.2
+    up = mem.primary(0, x, np.array([5.0, -5.0]), 0.2)
+    assert up == Update(0, (1, 3), "8-6", None, (5.0, -5.0), 0.2)
+    # ΔR = 0.1 is not > 0.2: nothing changes
+    assert mem.primary(1, x, np.array([1.0, 1.0]), 0.1) is None
+    # ΔR = 0.2 is not > 0.2 either (strict inequality)
+    assert mem.primary(2, np.array([18.0, 31.0]), np.array([1.0, 1.0]), 0.2) is None
+    assert np.array_equal(mem.target((1, 3)), [5.0, -5.0])
+    assert mem.gain((1, 3)) == 0.2
+    # ΔR = 0.3 > 0.2: replaced, old target recorded
+    up = mem.primary(3, x, np.array([7.0, 0.0]), 0.3)
+    assert up == Update(3, (1, 3), "8-6", (5.0, -5.0), (7.0, 0.0), 0.3)
+    assert mem.gain((1, 3)) == 0.3
+    # a negative or zero ΔR never passes 8-6 (Δrt >= 0)
+    assert mem.primary(4, np.array([50.0, 50.0]), np.array([1.0, 1.0]), 0.0) is None
+    assert mem.primary(5, np.array([50.0, 50.0]), np.array([1.0, 1.0]), -0.5) is None
+    assert len(mem) == 1
+    assert len(mem.updates) == 2
+
+
+# -- rule 8-7 ---------------------------------------------------------------------------------
+def test_secondary_rule_8_7_by_hand() -> None:
+    mem = small_memory()
+    x_next = np.array([55.0, 55.0])  # cell (5, 5)
+    # ΔR = -0.2: -ΔR = 0.2 > Δrt(x̂') = 0, so μt(x̂') = target, Δrt(x̂') = 0.2
+    up = mem.secondary(0, x_next, np.array([-5.0, 5.0]), -0.2)
+    assert up == Update(0, (5, 5), "8-7", None, (-5.0, 5.0), 0.2)
+    # ΔR = -0.1: 0.1 is not > 0.2
+    assert mem.secondary(1, x_next, np.array([9.0, 9.0]), -0.1) is None
+    # a positive ΔR never passes 8-7
+    assert mem.secondary(2, np.array([5.0, 5.0]), np.array([9.0, 9.0]), 0.3) is None
+    # ΔR = -0.4: 0.4 > 0.2, replaced
+    up = mem.secondary(3, x_next, np.array([-1.0, 2.0]), -0.4)
+    assert up == Update(3, (5, 5), "8-7", (-5.0, 5.0), (-1.0, 2.0), 0.4)
+    assert mem.gain((5, 5)) == 0.4
+    assert len(mem) == 1
+
+
+def test_rules_share_one_gain_per_cell() -> None:
+    mem = small_memory()
+    x = np.array([55.0, 55.0])
+    mem.primary(0, x, np.array([1.0, 1.0]), 0.3)     # Δrt = 0.3
+    # -ΔR = 0.2 is not > 0.3, so 8-7 leaves the cell alone
+    assert mem.secondary(1, x, np.array([2.0, 2.0]), -0.2) is None
+    # -ΔR = 0.5 > 0.3
+    assert mem.secondary(2, x, np.array([2.0, 2.0]), -0.5) is not None
+    assert mem.gain((5, 5)) == 0.5
+
+
+# -- rules 6-3, 6-4 ---------------------------------------------------------------------------
+def test_replace_ties_keeps_the_newest_equal_move() -> None:
+    mem = TrainingMemory([0.0, 0.0], [100.0, 100.0], 10, 2, replace_ties=True)
+    x = np.array([12.0, 37.0])
+    # 8-6 with ties: ΔR = 0 never writes (a tie needs a positive gain)
+    assert mem.primary(0, x, np.array([1.0, 1.0]), 0.0) is None
+    mem.primary(1, x, np.array([1.0, 1.0]), 0.2)
+    # ΔR = 0.2 == Δrt = 0.2: replaced
+    up = mem.primary(2, x, np.array([2.0, 2.0]), 0.2)
+    assert up is not None and up.old_target == (1.0, 1.0) and up.new_target == (2.0, 2.0)
+    # ΔR = 0.1 < 0.2 still does not
+    assert mem.primary(3, x, np.array([3.0, 3.0]), 0.1) is None
+    # 8-7 with ties: -ΔR = 0.2 == Δrt
+    up = mem.secondary(4, x, np.array([4.0, 4.0]), -0.2)
+    assert up is not None and up.rule == "8-7" and up.old_target == (2.0, 2.0)
+    assert mem.gain((1, 3)) == 0.2
+
+
+def test_binary_rules_latest_wins() -> None:
+    mem = small_memory()
+    x = np.array([12.0, 37.0])       # cell (1, 3)
+    x_next = np.array([25.0, 37.0])  # cell (2, 3)
+    # 6-3: ΔR = 1 makes y the target at x̂, no gain check
+    up = mem.binary_reward(0, x, np.array([5.0, 0.0]))
+    assert (up.rule, up.cell, up.old_target, up.new_target) == ("6-3", (1, 3), None, (5.0, 0.0))
+    # a second reward in the same cell replaces it: the latest wins
+    up = mem.binary_reward(1, x, np.array([3.0, 1.0]))
+    assert (up.old_target, up.new_target) == ((5.0, 0.0), (3.0, 1.0))
+    # 6-4: ΔR = -1 makes the undoing move the target at x̂'
+    up = mem.binary_penalty(2, x_next, np.array([-13.0, 0.0]))
+    assert (up.rule, up.cell, up.new_target) == ("6-4", (2, 3), (-13.0, 0.0))
+    # and a penalty overwrites a rewarded cell too
+    up = mem.binary_penalty(3, x, np.array([-1.0, -1.0]))
+    assert (up.rule, up.old_target, up.new_target) == ("6-4", (3.0, 1.0), (-1.0, -1.0))
+    assert np.array_equal(mem.target((1, 3)), [-1.0, -1.0])
+    assert len(mem) == 2
+    assert [u.rule for u in mem.updates] == ["6-3", "6-3", "6-4", "6-4"]
+
+
+def test_patterns_are_centres_oldest_first() -> None:
+    mem = small_memory()
+    mem.primary(0, np.array([55.0, 55.0]), np.array([1.0, 2.0]), 0.1)
+    mem.primary(1, np.array([3.0, 91.0]), np.array([3.0, 4.0]), 0.1)
+    centres, targets = mem.patterns()
+    assert np.array_equal(centres, [[55.0, 55.0], [5.0, 95.0]])
+    assert np.array_equal(targets, [[1.0, 2.0], [3.0, 4.0]])
+    assert np.array_equal(mem.cells(), [[5, 5], [0, 9]])
+
+
+# -- properties -------------------------------------------------------------------------------
+coord = st.floats(0.0, 30.0)
+point = st.tuples(coord, coord)
+control = st.tuples(st.floats(-5.0, 5.0), st.floats(-5.0, 5.0))
+gain = st.one_of(st.sampled_from([-0.5, -0.2, 0.0, 0.2, 0.5]), st.floats(-1.0, 1.0))
+graded_op = st.tuples(st.sampled_from(["8-6", "8-7"]), point, control, gain)
+any_op = st.tuples(st.sampled_from(["8-6", "8-7", "6-3", "6-4"]), point, control, gain)
+
+
+def coarse_memory(replace_ties: bool = False) -> TrainingMemory:
+    """A 3 x 3 grid over [0, 30]^2, so random points share cells often."""
+    return TrainingMemory([0.0, 0.0], [30.0, 30.0], 3, 2, replace_ties=replace_ties)
+
+
+def apply(mem: TrainingMemory, step: int, op: tuple) -> Update | None:
+    rule, x, y, dR = op
+    xv, yv = np.array(x), np.array(y)
+    if rule == "8-6":
+        return mem.primary(step, xv, yv, dR)
+    if rule == "8-7":
+        return mem.secondary(step, xv, yv, dR)
+    if rule == "6-3":
+        return mem.binary_reward(step, xv, yv)
+    return mem.binary_penalty(step, xv, yv)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(graded_op, max_size=40), st.booleans())
+def test_graded_rules_properties(ops: list, ties: bool) -> None:
+    mem = coarse_memory(ties)
+    written: set[tuple[int, ...]] = set()
+    for step, op in enumerate(ops):
+        rule, x, y, dR = op
+        cell = mem.cell(np.array(x))
+        gain_before = mem.gain(cell)
+        target_before = mem.target(cell)
+        n_before = len(mem.updates)
+        signal = dR if rule == "8-6" else -dR
+        up = apply(mem, step, op)
+        condition = signal > gain_before or (ties and signal > 0 and signal == gain_before)
+        gain_after = mem.gain(cell)
+        assert gain_after >= gain_before                 # gains never decrease
+        assert gain_after >= 0.0
+        if condition:
+            written.add(cell)
+            old = None if target_before is None else tuple(float(v) for v in target_before)
+            expected = Update(step, cell, rule, old, (float(y[0]), float(y[1])), float(signal))
+            assert up == expected
+            assert mem.updates[-1] == expected
+            assert len(mem.updates) == n_before + 1
+            assert np.array_equal(mem.target(cell), y)
+            assert gain_after == signal
+        else:
+            assert up is None
+            assert len(mem.updates) == n_before
+            if target_before is None:
+                assert mem.target(cell) is None
+            else:
+                assert np.array_equal(mem.target(cell), target_before)
+            assert gain_after == gain_before
+        assert len(mem) == len(written)
+    # every target in memory is the new target of the cell's last logged write
+    last: dict[tuple[int, ...], Update] = {u.cell: u for u in mem.updates}
+    assert set(last) == written
+    for cell, u in last.items():
+        assert tuple(float(v) for v in mem.target(cell)) == u.new_target
+        assert mem.gain(cell) == u.gain
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(any_op, max_size=40))
+def test_every_write_is_logged_with_old_and_new(ops: list) -> None:
+    mem = coarse_memory()
+    shadow: dict[tuple[int, ...], tuple[float, ...]] = {}
+    for step, op in enumerate(ops):
+        up = apply(mem, step, op)
+        if up is None:
+            continue
+        assert up is mem.updates[-1]
+        assert up.old_target == shadow.get(up.cell)
+        assert up.cell == mem.cell(np.array(op[1]))
+        shadow[up.cell] = up.new_target
+    assert len(mem) == len(shadow)
+    for cell, target in shadow.items():
+        assert tuple(float(v) for v in mem.target(cell)) == target
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(any_op, max_size=40))
+def test_to_arrays_load_arrays_round_trip(ops: list) -> None:
+    mem = coarse_memory()
+    for step, op in enumerate(ops):
+        apply(mem, step, op)
+    copy = coarse_memory()
+    copy.load_arrays(mem.to_arrays())
+    assert len(copy) == len(mem)
+    assert np.array_equal(copy.cells(), mem.cells())
+    for a, b in zip(copy.patterns(), mem.patterns(), strict=True):
+        assert np.array_equal(a, b)
+    assert copy.updates == mem.updates
+    for cell in map(tuple, mem.cells().tolist()):
+        assert copy.gain(cell) == mem.gain(cell)
+    arrays_a, arrays_b = mem.to_arrays(), copy.to_arrays()
+    for key in arrays_a:
+        assert np.array_equal(arrays_a[key], arrays_b[key], equal_nan=True), key
+    # the copy goes on exactly like the original
+    extra = ("8-6", (1.0, 29.0), (0.5, -0.5), 0.9)
+    assert apply(copy, 999, extra) == apply(mem, 999, extra)
+    assert len(copy) == len(mem)

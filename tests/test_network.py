@@ -1,0 +1,175 @@
+"""Tests for :mod:`uwl.network`: the per-axis networks and their hand-written backprop.
+
+The forward pass is checked against a hand computation of 5-9 (hidden tanh(a / α), output
+tanh), and both training kernels against ``torch.autograd``: one pattern of the
+pattern-by-pattern epoch is one SGD step, and the batched kernel is one step on the summed
+gradient.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from uwl.network import DTYPE, AxisNetworks, _batched_step, _pattern_epoch
+
+ALPHA = 0.3
+
+
+def make_net(n: int, m: int, hidden: int, seed: int, scale: float = 0.8) -> AxisNetworks:
+    return AxisNetworks(n, m, hidden, ALPHA, scale, torch.Generator().manual_seed(seed))
+
+
+def test_forward_5_9_by_hand() -> None:
+    net = make_net(1, 1, 2, seed=0)
+    net.load({
+        "W1": np.array([[[1.0], [-0.5]]]),
+        "b1": np.array([[0.1, 0.2]]),
+        "W2": np.array([[0.5, -1.0]]),
+        "b2": np.array([0.05]),
+    })
+    # u = 0.3:
+    #   a1 = 1.0 * 0.3 + 0.1 = 0.4,   h1 = tanh(0.4 / 0.3) = tanh(1.33333) = 0.870062
+    #   a2 = -0.5 * 0.3 + 0.2 = 0.05, h2 = tanh(0.05 / 0.3) = tanh(0.16667) = 0.165140
+    #   out = tanh(0.5 * 0.870062 - 1.0 * 0.165140 + 0.05) = tanh(0.319891) = 0.309408
+    out = net(np.array([0.3]))
+    assert out.shape == (1,)
+    assert out[0] == pytest.approx(0.309408, abs=1e-6)
+    h1, h2 = math.tanh(0.4 / 0.3), math.tanh(0.05 / 0.3)
+    assert out[0] == pytest.approx(math.tanh(0.5 * h1 - h2 + 0.05), rel=1e-12)
+
+
+def test_forward_two_axes_by_hand() -> None:
+    net = make_net(2, 2, 1, seed=0)
+    # axis 0: a = 0.3 u0 - 0.6 u1, out = tanh(2 tanh(a / 0.3))
+    # axis 1: a = 0.15 + 0 (no input weight), out = tanh(-1 tanh(0.5) + 0.1)
+    net.load({
+        "W1": np.array([[[0.3, -0.6]], [[0.0, 0.0]]]),
+        "b1": np.array([[0.0], [0.15]]),
+        "W2": np.array([[2.0], [-1.0]]),
+        "b2": np.array([0.0, 0.1]),
+    })
+    # u = [0.5, 0.25]: axis 0 a = 0.15 - 0.15 = 0 -> out 0;
+    # axis 1: tanh(0.5) = 0.462117, out = tanh(-0.362117) = -0.347078
+    out = net(np.array([[0.5, 0.25], [1.0, 0.0]]))
+    assert out.shape == (2, 2)
+    assert out[0, 0] == pytest.approx(0.0, abs=1e-15)
+    assert out[0, 1] == pytest.approx(-0.347078, abs=1e-6)
+    # u = [1, 0]: axis 0 a = 0.3, tanh(1) = 0.761594, out = tanh(1.523188) = 0.909252
+    assert out[1, 0] == pytest.approx(0.909252, abs=1e-6)
+    assert out[1, 1] == pytest.approx(out[0, 1])  # axis 1 ignores its inputs
+
+
+def test_initial_weights_small_and_seeded() -> None:
+    a = make_net(3, 2, 10, seed=5, scale=0.1)
+    b = make_net(3, 2, 10, seed=5, scale=0.1)
+    c = make_net(3, 2, 10, seed=6, scale=0.1)
+    for name, value in a.parameters().items():
+        assert torch.all(value.abs() <= 0.1)
+        assert torch.equal(value, b.parameters()[name])
+    assert not torch.equal(a.W1, c.W1)
+    assert a.W1.shape == (2, 10, 3) and a.b1.shape == (2, 10)
+    assert a.W2.shape == (2, 10) and a.b2.shape == (2,)
+
+
+def test_load_rejects_wrong_shape() -> None:
+    net = make_net(2, 1, 3, seed=0)
+    params = {k: v.numpy().copy() for k, v in net.parameters().items()}
+    params["W2"] = np.zeros((1, 4))
+    with pytest.raises(ValueError, match="W2"):
+        net.load(params)
+
+
+def test_outputs_are_bounded() -> None:
+    net = make_net(2, 2, 10, seed=1, scale=50.0)
+    out = net(np.random.default_rng(0).uniform(-1, 1, (200, 2)))
+    assert np.all(np.abs(out) <= 1.0)
+
+
+# -- backprop against autograd ------------------------------------------------------------
+def autograd_step(params: dict[str, torch.Tensor], U: torch.Tensor, T: torch.Tensor,
+                  w: torch.Tensor, lr: torch.Tensor) -> dict[str, torch.Tensor]:
+    """One gradient step on sum_i w_i / 2 (T_i - out_i)^2, with rate lr[j] for axis j."""
+    leaves = {k: v.detach().clone().requires_grad_(True) for k, v in params.items()}
+    A = torch.einsum("mhn,Nn->Nmh", leaves["W1"], U) + leaves["b1"]
+    hidden = torch.tanh(A / ALPHA)
+    out = torch.tanh((hidden * leaves["W2"]).sum(2) + leaves["b2"])
+    loss = (0.5 * w.unsqueeze(1) * (T - out) ** 2).sum()
+    loss.backward()
+    shape = {"W1": (-1, 1, 1), "b1": (-1, 1), "W2": (-1, 1), "b2": (-1,)}
+    return {k: (v - lr.view(shape[k]) * v.grad).detach() for k, v in leaves.items()}
+
+
+def problem(seed: int, N: int) -> tuple[AxisNetworks, torch.Tensor, torch.Tensor,
+                                        torch.Tensor, torch.Tensor]:
+    net = make_net(3, 2, 4, seed=seed)
+    g = torch.Generator().manual_seed(seed + 100)
+    U = 2 * torch.rand(N, 3, generator=g, dtype=DTYPE) - 1
+    T = 2 * torch.rand(N, 2, generator=g, dtype=DTYPE) - 1
+    w = 0.5 + torch.rand(N, generator=g, dtype=DTYPE)
+    lr = torch.tensor([0.3, 0.07], dtype=DTYPE)  # a different rate per axis
+    return net, U, T, w, lr
+
+
+def run_kernel(kernel, net: AxisNetworks, U, T, w, lr) -> dict[str, torch.Tensor]:
+    params = {k: v.clone() for k, v in net.parameters().items()}
+    kernel(params["W1"], params["b1"], params["W2"], params["b2"], U, T, w, lr, ALPHA)
+    return params
+
+
+def assert_params_close(a: dict[str, torch.Tensor], b: dict[str, torch.Tensor]) -> None:
+    for name in ("W1", "b1", "W2", "b2"):
+        assert torch.allclose(a[name], b[name], rtol=0, atol=1e-12), name
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_pattern_epoch_one_pattern_is_one_sgd_step(seed: int) -> None:
+    net, U, T, w, lr = problem(seed, 1)
+    got = run_kernel(_pattern_epoch, net, U, T, w, lr)
+    want = autograd_step(net.parameters(), U, T, w, lr)
+    assert_params_close(got, want)
+    # and it did move the weights
+    assert not torch.allclose(got["W1"], net.W1)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_pattern_epoch_is_sequential_sgd(seed: int) -> None:
+    net, U, T, w, lr = problem(seed, 5)
+    got = run_kernel(_pattern_epoch, net, U, T, w, lr)
+    want = {k: v.clone() for k, v in net.parameters().items()}
+    for i in range(5):  # the weights change after every pattern (5-3)
+        want = autograd_step(want, U[i:i + 1], T[i:i + 1], w[i:i + 1], lr)
+    assert_params_close(got, want)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_batched_step_is_one_step_on_summed_gradient(seed: int) -> None:
+    net, U, T, w, lr = problem(seed, 6)
+    got = run_kernel(_batched_step, net, U, T, w, lr)
+    want = autograd_step(net.parameters(), U, T, w, lr)
+    assert_params_close(got, want)
+    # batched differs from pattern-by-pattern on more than one pattern
+    seq = run_kernel(_pattern_epoch, net, U, T, w, lr)
+    assert not torch.allclose(seq["W1"], got["W1"], rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("pattern", [True, False])
+def test_train_dispatches_to_the_kernel(pattern: bool) -> None:
+    net, U, T, w, lr = problem(4, 3)
+    kernel = _pattern_epoch if pattern else _batched_step
+    want = run_kernel(kernel, net, U, T, w, lr)
+    net.train(U, T, w, lr, pattern_by_pattern=pattern)
+    for name, value in net.parameters().items():
+        assert torch.equal(value, want[name]), name
+
+
+def test_train_on_nothing_is_a_no_op() -> None:
+    net, _, _, _, lr = problem(0, 1)
+    before = {k: v.clone() for k, v in net.parameters().items()}
+    empty = torch.zeros((0, 3), dtype=DTYPE)
+    net.train(empty, torch.zeros((0, 2), dtype=DTYPE), torch.zeros(0, dtype=DTYPE), lr, True)
+    for name, value in net.parameters().items():
+        assert torch.equal(value, before[name])

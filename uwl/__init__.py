@@ -1,0 +1,23 @@
+"""uwl: using-while-learning control.
+
+A controller that learns online, from nothing, from a reward signal or a person's sparse
+feedback, and is usable from its first step (Wang, PhD thesis; Ch. 8 generalisation).
+"""
+
+from uwl.config import LearnerConfig
+from uwl.errors import UwlInputError
+from uwl.learner import Learner
+from uwl.measurements import Record, StepMeasurement
+from uwl.memory import TrainingMemory, Update
+from uwl.plant import Plant, PlantCheck, check_plant
+from uwl.teacher import ClickTeacher, Delayed, Noisy, RewardTeacher, Sparse, Teacher
+from uwl.walk import WalkProtocol, WalkResult, run_walk, run_walks, success_rate
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "ClickTeacher", "Delayed", "Learner", "LearnerConfig", "Noisy", "Plant", "PlantCheck",
+    "Record", "RewardTeacher", "Sparse", "StepMeasurement", "Teacher", "TrainingMemory",
+    "Update", "UwlInputError", "WalkProtocol", "WalkResult", "__version__", "check_plant",
+    "run_walk", "run_walks", "success_rate",
+]

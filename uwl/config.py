@@ -1,0 +1,116 @@
+"""The learner's configuration: one frozen dataclass, each field tied to the thesis."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields
+from typing import Any, Literal
+
+from uwl import constants
+from uwl.errors import UwlInputError
+
+System = Literal["A", "R", "AR"]
+Epoch = Literal["pattern", "batched"]
+SYSTEMS: tuple[str, ...] = ("A", "R", "AR")
+EPOCHS: tuple[str, ...] = ("pattern", "batched")
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    """How a :class:`uwl.learner.Learner` learns.
+
+    Systems A, R and A-R (6.3) are three values of ``system`` for one learner.
+    """
+
+    system: System = "AR"
+    """Which threads run each step: ``"A"`` adaptive only (Ch. 5), ``"R"`` reactive only,
+    ``"AR"`` both (Fig. 6-10)."""
+    hidden: int = constants.HIDDEN_NEURONS
+    """Hidden neurons in each axis network (5.3.1)."""
+    activation_alpha: float = constants.ACTIVATION_ALPHA
+    """α in the hidden activation tanh(x / α) (5-9)."""
+    adaptive_limit: float = constants.ADAPTIVE_LIMIT
+    """H, the adaptive learning-rate limit (5-10); open in the thesis, chosen by a sweep."""
+    adaptive_beta: float = constants.ADAPTIVE_BETA
+    """β in the adaptive learning rate (5-10)."""
+    reactive_limit: float = constants.REACTIVE_LIMIT
+    """H_r, the reactive learning-rate limit (6-2)."""
+    reactive_beta: float = constants.REACTIVE_BETA
+    """β in the reactive learning rate (6-2)."""
+    reactive_decay: float = constants.REACTIVE_DECAY
+    """α, the time weighting of the reactive error (6-1)."""
+    reactive_window: int = constants.REACTIVE_WINDOW
+    """c, the reactive window in steps (6-1)."""
+    secondary_rule: bool = True
+    """Use the secondary rule (8-7) when the plant has an inverse model ``h``."""
+    binary_feedback: bool = False
+    """Feedback is clicks in {-1, 0, 1}: rules 6-3 and 6-4 replace 8-6 and 8-7."""
+    epoch: Epoch = "pattern"
+    """``"pattern"``: the thesis's incremental epoch, pattern by pattern (5.4.1).
+    ``"batched"``: one step on the summed gradient of the same error with the same rate."""
+    normalised_step: bool = False
+    """Divide each pattern's step by the squared gradient norm of the network's output, so a
+    rate r corrects the share r of that pattern's error (normalised least mean squares) and
+    the thesis's rate limits do not depend on how the inputs are scaled. Capped so that no
+    step corrects more than the whole error. Not in the thesis."""
+    init_scale: float = 0.1
+    """Half-width of the uniform range the initial weights are drawn from ("small random")."""
+    replace_ties: bool = False
+    """Rules 8-6 and 8-7 also replace a target on an equal gain (``>=`` for ``>``), so on a
+    quantised surface the newest of equally good moves is kept, not the first. Not in the
+    thesis."""
+    exploration: float = 0.0
+    """Standard deviation, as a share of K, of a probe: a random move added to the output
+    once no feedback has come for a while. 0 (the thesis) never probes. Not in the thesis."""
+    exploration_after: int = 10
+    """Quiet steps (ΔR = 0) before the first probe."""
+    exploration_backoff: float = 2.0
+    """After a probe that found nothing better (ΔR <= 0), the quiet wait before the next
+    probe grows by this factor; a probe that found better (ΔR > 0) resets it."""
+    exploration_max_wait: int = 400
+    """The longest quiet wait between probes."""
+
+    def __post_init__(self) -> None:
+        if self.system not in SYSTEMS:
+            raise UwlInputError(f"system must be one of {', '.join(SYSTEMS)}, got {self.system!r}")
+        if self.epoch not in EPOCHS:
+            raise UwlInputError(f"epoch must be one of {', '.join(EPOCHS)}, got {self.epoch!r}")
+        if self.hidden < 1:
+            raise UwlInputError(f"hidden must be at least 1, got {self.hidden}")
+        if self.reactive_window < 0:
+            raise UwlInputError(f"reactive_window must be >= 0, got {self.reactive_window}")
+        if not 0 <= self.exploration_after <= self.exploration_max_wait:
+            raise UwlInputError("exploration_after must be in [0, exploration_max_wait], got "
+                                f"{self.exploration_after}")
+        if self.exploration_backoff < 1:
+            raise UwlInputError(f"exploration_backoff must be >= 1, got "
+                                f"{self.exploration_backoff}")
+        for name in ("activation_alpha", "init_scale"):
+            if not getattr(self, name) > 0:
+                raise UwlInputError(f"{name} must be > 0, got {getattr(self, name)}")
+        for name in ("adaptive_limit", "adaptive_beta", "reactive_limit", "reactive_beta",
+                     "reactive_decay", "exploration"):
+            if not getattr(self, name) >= 0:
+                raise UwlInputError(f"{name} must be >= 0, got {getattr(self, name)}")
+
+    @property
+    def adaptive(self) -> bool:
+        """Whether the adaptive thread runs."""
+        return "A" in self.system
+
+    @property
+    def reactive(self) -> bool:
+        """Whether the reactive thread runs."""
+        return "R" in self.system
+
+    def to_dict(self) -> dict[str, Any]:
+        """The configuration as plain JSON values."""
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> LearnerConfig:
+        """Build a configuration from :meth:`to_dict` output; unknown keys are an error."""
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise UwlInputError(f"unknown LearnerConfig fields: {', '.join(unknown)}")
+        return cls(**data)

@@ -1,0 +1,213 @@
+"""The training memory: a quantised grid holding one target per visited cell (5.2, 8.2.1).
+
+Each cell ``x̂`` holds a target control ``μt(x̂)`` and ``Δrt(x̂) >= 0``, the best reward gain
+seen by a move from it; both start at 0. Only cells that have been given a target are
+stored, so the memory grows with what has been explored, not with the size of the grid.
+Every change is logged as an :class:`Update`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from uwl.checks import FloatArray
+from uwl.errors import UwlInputError
+
+Rule = Literal["8-6", "8-7", "6-3", "6-4"]
+RULES: tuple[Rule, ...] = ("8-6", "8-7", "6-3", "6-4")
+
+
+@dataclass(frozen=True)
+class Update:
+    """One change of the memory: at ``step``, ``rule`` set cell ``cell``'s target."""
+
+    step: int
+    cell: tuple[int, ...]
+    rule: Rule
+    old_target: tuple[float, ...] | None
+    new_target: tuple[float, ...]
+    gain: float
+
+
+class TrainingMemory:
+    """The quantised training memory over a state box.
+
+    Parameters
+    ----------
+    low, high
+        The state box.
+    resolution
+        Cells per state dimension (the thesis uses 60 x 60 over the map, 50 mm cells).
+    m
+        Number of control axes, the length of each target.
+    """
+
+    def __init__(self, low: ArrayLike, high: ArrayLike, resolution: ArrayLike, m: int,
+                 replace_ties: bool = False):
+        self.low = np.asarray(low, dtype=np.float64)
+        self.high = np.asarray(high, dtype=np.float64)
+        res = np.broadcast_to(np.asarray(resolution, dtype=np.int64), self.low.shape).copy()
+        if np.any(res < 1):
+            raise UwlInputError(f"memory resolution must be >= 1 per axis, got {res.tolist()}")
+        self.resolution: NDArray[np.int64] = res
+        self.m = int(m)
+        self.replace_ties = bool(replace_ties)
+        self.width = (self.high - self.low) / res
+        self._index: dict[tuple[int, ...], int] = {}
+        n = self.low.size
+        self._cells = np.zeros((0, n), dtype=np.int64)
+        self._centres = np.zeros((0, n))
+        self._targets = np.zeros((0, self.m))
+        self._gains = np.zeros(0)
+        self._size = 0
+        self.updates: list[Update] = []
+
+    # -- the grid ------------------------------------------------------------------------
+    @property
+    def n(self) -> int:
+        """Number of state dimensions."""
+        return int(self.low.size)
+
+    def cell(self, x: FloatArray) -> tuple[int, ...]:
+        """The cell ``x̂`` whose centre is nearest ``x`` (states on the box edge included)."""
+        idx = np.floor((x - self.low) / self.width).astype(np.int64)
+        return tuple(int(v) for v in np.clip(idx, 0, self.resolution - 1))
+
+    def centre(self, cell: tuple[int, ...]) -> FloatArray:
+        """The centre of a cell."""
+        return self.low + (np.asarray(cell, dtype=np.float64) + 0.5) * self.width
+
+    def __len__(self) -> int:
+        return self._size
+
+    # -- reading ---------------------------------------------------------------------------
+    def gain(self, cell: tuple[int, ...]) -> float:
+        """``Δrt(x̂)``, 0 for a cell that holds nothing."""
+        i = self._index.get(cell)
+        return 0.0 if i is None else float(self._gains[i])
+
+    def target(self, cell: tuple[int, ...]) -> FloatArray | None:
+        """``μt(x̂)``, or ``None`` for a cell that holds nothing."""
+        i = self._index.get(cell)
+        return None if i is None else self._targets[i].copy()
+
+    def patterns(self) -> tuple[FloatArray, FloatArray]:
+        """The training set: cell centres (N, n) and targets (N, m), oldest cell first."""
+        return self._centres[: self._size], self._targets[: self._size]
+
+    def cells(self) -> NDArray[np.int64]:
+        """The stored cells' indices, (N, n), in the order of :meth:`patterns`."""
+        return self._cells[: self._size]
+
+    # -- the rules --------------------------------------------------------------------------
+    def _beats(self, gain: float, cell: tuple[int, ...]) -> bool:
+        old = self.gain(cell)
+        return gain > old or (self.replace_ties and gain > 0.0 and gain == old)
+
+    def primary(self, step: int, x: FloatArray, y: FloatArray, dR: float) -> Update | None:
+        """Rule 8-6 (5-6): if ``ΔR > Δrt(x̂)``, then ``μt(x̂) = y`` and ``Δrt(x̂) = ΔR``.
+
+        With ``replace_ties``, an equal positive gain also replaces the target.
+        """
+        cell = self.cell(x)
+        if self._beats(dR, cell):
+            return self._write(step, cell, "8-6", y, dR)
+        return None
+
+    def secondary(self, step: int, x_next: FloatArray, target: FloatArray, dR: float
+                  ) -> Update | None:
+        """Rule 8-7 (5-7): if ``-ΔR > Δrt(x̂')``, then ``μt(x̂') = target``, ``Δrt(x̂') = -ΔR``.
+
+        ``target`` is ``h(x', x - x')``, the control that undoes the move.
+        """
+        cell = self.cell(x_next)
+        if self._beats(-dR, cell):
+            return self._write(step, cell, "8-7", target, -dR)
+        return None
+
+    def binary_reward(self, step: int, x: FloatArray, y: FloatArray) -> Update:
+        """Rule 6-3: a rewarding click makes the move the target, ``μt(x̂) = y``."""
+        return self._write(step, self.cell(x), "6-3", y, 1.0)
+
+    def binary_penalty(self, step: int, x_next: FloatArray, target: FloatArray) -> Update:
+        """Rule 6-4: a penalising click makes the undoing move the target at ``x̂'``."""
+        return self._write(step, self.cell(x_next), "6-4", target, 1.0)
+
+    def _write(self, step: int, cell: tuple[int, ...], rule: Rule, target: FloatArray,
+               gain: float) -> Update:
+        i = self._index.get(cell)
+        old: tuple[float, ...] | None = None
+        if i is None:
+            i = self._append(cell)
+        else:
+            old = tuple(float(v) for v in self._targets[i])
+        self._targets[i] = target
+        self._gains[i] = gain
+        update = Update(step, cell, rule, old, tuple(float(v) for v in target), float(gain))
+        self.updates.append(update)
+        return update
+
+    def _append(self, cell: tuple[int, ...]) -> int:
+        if self._size == len(self._gains):  # grow by doubling: amortised O(1) appends
+            cap = max(16, 2 * self._size)
+            self._cells = _grow(self._cells, cap)
+            self._centres = _grow(self._centres, cap)
+            self._targets = _grow(self._targets, cap)
+            self._gains = _grow(self._gains, cap)
+        i = self._size
+        self._cells[i] = cell
+        self._centres[i] = self.centre(cell)
+        self._index[cell] = i
+        self._size += 1
+        return i
+
+    # -- saving ------------------------------------------------------------------------------
+    def to_arrays(self) -> dict[str, NDArray[np.generic]]:
+        """The memory as arrays, for a checkpoint."""
+        ups = self.updates
+        return {
+            "cells": self.cells().copy(),
+            "targets": self._targets[: self._size].copy(),
+            "gains": self._gains[: self._size].copy(),
+            "update_step": np.array([u.step for u in ups], dtype=np.int64),
+            "update_cell": np.array([u.cell for u in ups], dtype=np.int64).reshape(-1, self.n),
+            "update_rule": np.array([RULES.index(u.rule) for u in ups], dtype=np.int64),
+            "update_old": np.array([u.old_target if u.old_target is not None
+                                    else (np.nan,) * self.m for u in ups]).reshape(-1, self.m),
+            "update_new": np.array([u.new_target for u in ups]).reshape(-1, self.m),
+            "update_gain": np.array([u.gain for u in ups]),
+        }
+
+    def load_arrays(self, arrays: dict[str, NDArray[np.generic]]) -> None:
+        """Replace the contents with :meth:`to_arrays` output."""
+        self._index.clear()
+        self._size = 0
+        cells = np.asarray(arrays["cells"], dtype=np.int64)
+        cap = max(16, len(cells))
+        self._cells = np.zeros((cap, self.n), dtype=np.int64)
+        self._centres = np.zeros((cap, self.n))
+        self._targets = np.zeros((cap, self.m))
+        self._gains = np.zeros(cap)
+        for cell, target, gain in zip(cells, arrays["targets"], arrays["gains"], strict=True):
+            i = self._append(tuple(int(v) for v in cell))
+            self._targets[i] = target
+            self._gains[i] = gain
+        self.updates = []
+        for step, cell, rule, old, new, gain in zip(
+            arrays["update_step"], arrays["update_cell"], arrays["update_rule"],
+            arrays["update_old"], arrays["update_new"], arrays["update_gain"], strict=True,
+        ):
+            old_t = None if np.isnan(old[0]) else tuple(float(v) for v in old)
+            self.updates.append(Update(int(step), tuple(int(v) for v in cell),
+                                       RULES[int(rule)], old_t,
+                                       tuple(float(v) for v in new), float(gain)))
+
+
+def _grow(arr: Any, cap: int) -> Any:
+    out = np.zeros((cap, *arr.shape[1:]), dtype=arr.dtype)
+    out[: len(arr)] = arr
+    return out

@@ -1,0 +1,212 @@
+"""The plant: what a control engineer subclasses (Ch. 8.2.1).
+
+A plant has a state ``x`` in a box ``X ⊂ R^n`` and a control ``y`` in
+``Y = [-K, K]^m``. It moves by ``x[k+1] = x[k] + g(y[k], x[k])`` (8-5), its inverse model
+``h(x, dx)`` gives the control that changes the state by ``dx`` at ``x`` (used by the
+secondary rule 8-7), and ``reward(x)`` in [0, 1] scores a state.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from uwl.checks import FloatArray, as_vector
+from uwl.errors import UwlInputError
+
+StartKind = Literal["any", "slope"]
+
+
+class Plant(ABC):
+    """Abstract base for plants.
+
+    Subclasses call ``super().__init__(state_low, state_high, control_limit)`` and write
+    :meth:`g` and :meth:`reward`. They also write :meth:`h`, or declare
+    ``has_inverse = False`` as a class attribute, in which case the learner collects
+    training data with the primary rule (8-6) alone. A subclass that does neither fails
+    when it is built.
+
+    Parameters
+    ----------
+    state_low, state_high
+        The state box ``X``, one bound per state dimension (n of each).
+    control_limit
+        The limit ``K`` of each control axis (m of them), so ``y`` lies in ``[-K, K]``.
+    """
+
+    has_inverse: bool = True
+    """Whether :meth:`h` is available; ``False`` restricts the learner to rule 8-6."""
+    reward_top: float = 1.0
+    """The top reward step: a state with this reward is at the goal."""
+
+    def __init__(self, state_low: ArrayLike, state_high: ArrayLike, control_limit: ArrayLike):
+        low = np.atleast_1d(np.asarray(state_low, dtype=np.float64))
+        high = np.atleast_1d(np.asarray(state_high, dtype=np.float64))
+        limit = np.atleast_1d(np.asarray(control_limit, dtype=np.float64))
+        if low.ndim != 1 or low.shape != high.shape:
+            raise UwlInputError(
+                f"state_low and state_high must be vectors of one length, got shapes "
+                f"{low.shape} and {high.shape}"
+            )
+        if not (np.all(np.isfinite(low)) and np.all(np.isfinite(high)) and np.all(low < high)):
+            raise UwlInputError(
+                f"the state box needs finite bounds with low < high, got {low.tolist()} "
+                f"and {high.tolist()}"
+            )
+        if limit.ndim != 1 or not np.all(np.isfinite(limit)) or not np.all(limit > 0):
+            raise UwlInputError(f"control_limit must be a vector of positive limits, got {limit}")
+        self.state_low: FloatArray = low
+        self.state_high: FloatArray = high
+        self.control_limit: FloatArray = limit
+        if self.has_inverse and type(self).h is Plant.h:
+            raise TypeError(f"{type(self).__name__} must define h(x, dx) or declare "
+                            "has_inverse = False")
+
+    # -- sizes ---------------------------------------------------------------------------
+    @property
+    def n(self) -> int:
+        """Number of state dimensions."""
+        return int(self.state_low.size)
+
+    @property
+    def m(self) -> int:
+        """Number of control axes."""
+        return int(self.control_limit.size)
+
+    # -- the model -------------------------------------------------------------------------
+    @abstractmethod
+    def g(self, y: FloatArray, x: FloatArray) -> FloatArray:
+        """The state increment ``g(y, x)`` of one step (8-5)."""
+
+    def h(self, x: FloatArray, dx: FloatArray) -> FloatArray:
+        """The inverse model: the control that changes the state by ``dx`` at ``x``."""
+        raise NotImplementedError(f"{type(self).__name__} has no inverse model h")
+
+    @abstractmethod
+    def reward(self, x: FloatArray) -> float:
+        """The reward ``r(x)`` in [0, 1] of state ``x`` (3-1)."""
+
+    # -- stepping --------------------------------------------------------------------------
+    def bounds(self) -> tuple[FloatArray, FloatArray]:
+        """The region the state may be in; the state box unless a plant narrows it."""
+        return self.state_low, self.state_high
+
+    def step(self, x: ArrayLike, y: ArrayLike) -> tuple[FloatArray, bool]:
+        """Apply control ``y`` at state ``x``: ``x + g(y, x)`` (8-5), stopped at the region's edge.
+
+        Returns
+        -------
+        x_next, hit_wall
+            The next state, and whether the region's edge stopped it.
+        """
+        xv = as_vector("state x", x, self.n)
+        yv = np.clip(as_vector("control y", y, self.m), -self.control_limit, self.control_limit)
+        raw = xv + as_vector("g(y, x)", self.g(yv, xv), self.n)
+        low, high = self.bounds()
+        x_next = np.clip(raw, low, high)
+        return x_next, bool(np.any(x_next != raw))
+
+    def sample_start(self, rng: np.random.Generator, where: StartKind = "any") -> FloatArray:
+        """Draw a start state in the allowed region.
+
+        ``where="slope"`` draws until the reward is strictly between 0 and the top step,
+        so that the first moves meet feedback (5.4.1).
+        """
+        low, high = self.bounds()
+        if where == "any":
+            return rng.uniform(low, high)
+        for _ in range(100_000):
+            x = rng.uniform(low, high)
+            if 0.0 < self.reward(x) < self.reward_top:
+                return x
+        raise UwlInputError(f"{type(self).__name__}: found no state on the reward slope")
+
+
+@dataclass
+class PlantCheck:
+    """What :func:`check_plant` found: ``ok`` when ``problems`` is empty."""
+
+    plant: str
+    samples: int
+    problems: list[str] = field(default_factory=list)
+    max_inverse_error: float | None = None
+
+    @property
+    def ok(self) -> bool:
+        """Whether the plant passed every check."""
+        return not self.problems
+
+
+def check_plant(
+    plant: Plant, seed: int = 0, samples: int = 64, tolerance: float = 1e-6, strict: bool = True
+) -> PlantCheck:
+    """Check a plant the way the learner will use it.
+
+    Checks the box and the control limits, that ``g`` returns finite vectors of the
+    state's shape, that rewards lie in [0, 1], that ``step`` keeps the state in the
+    region and is deterministic, and, where ``h`` exists, that ``h(x, g(y, x))``
+    recovers ``y`` to ``tolerance`` relative to the control limit.
+
+    Parameters
+    ----------
+    plant
+        The plant to check.
+    seed
+        Seed for the random states and controls.
+    samples
+        How many random (state, control) pairs to try.
+    tolerance
+        Largest accepted ``|h(x, g(y, x)) - y| / K``.
+    strict
+        Raise :class:`AssertionError` listing the problems, rather than only reporting them.
+    """
+    rng = np.random.default_rng(seed)
+    report = PlantCheck(plant=type(plant).__name__, samples=samples)
+    problems = report.problems
+    low, high = plant.bounds()
+    if low.shape != (plant.n,) or high.shape != (plant.n,):
+        problems.append(f"bounds() must give two vectors of shape ({plant.n},)")
+    worst = 0.0
+    for i in range(samples):
+        x = rng.uniform(low, high)
+        y = rng.uniform(-plant.control_limit, plant.control_limit)
+        try:
+            dx = np.asarray(plant.g(y, x), dtype=np.float64)
+            if dx.shape != (plant.n,) or not np.all(np.isfinite(dx)):
+                problems.append(f"g(y, x) gave {dx!r}, expected a finite vector of shape "
+                                f"({plant.n},)")
+                break
+            r = float(plant.reward(x))
+            if not 0.0 <= r <= 1.0:
+                problems.append(f"reward({x.tolist()}) = {r}, expected a value in [0, 1]")
+                break
+            x1, _ = plant.step(x, y)
+            x2, _ = plant.step(x, y)
+            if not np.array_equal(x1, x2):
+                problems.append("step(x, y) is not deterministic")
+                break
+            if np.any(x1 < low) or np.any(x1 > high):
+                problems.append(f"step left the region: {x1.tolist()}")
+                break
+            if plant.has_inverse:
+                y_back = np.asarray(plant.h(x, dx), dtype=np.float64)
+                if y_back.shape != (plant.m,):
+                    problems.append(f"h(x, dx) gave shape {y_back.shape}, expected ({plant.m},)")
+                    break
+                err = float(np.max(np.abs(y_back - y) / plant.control_limit))
+                worst = max(worst, err)
+        except Exception as exc:  # a user's plant may raise anything: report it
+            problems.append(f"sample {i}: {type(exc).__name__}: {exc}")
+            break
+    if plant.has_inverse:
+        report.max_inverse_error = worst
+        if worst > tolerance:
+            problems.append(f"h does not invert g: max |h(x, g(y, x)) - y| / K = {worst:.3g} "
+                            f"> {tolerance:g}")
+    if strict and problems:
+        raise AssertionError(f"{report.plant} failed check_plant: " + "; ".join(problems))
+    return report
