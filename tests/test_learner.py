@@ -165,7 +165,7 @@ def test_act_does_not_change_the_learner(social: SocialPositioning, assert_same_
 
 # -- the threads inside a step ----------------------------------------------------------------
 def test_adaptive_error_5_8_at_cell_centres(social: SocialPositioning) -> None:
-    learner = Learner(social, LearnerConfig(system="A"), seed=0)
+    learner = Learner(social, LearnerConfig(system="A", adaptive_limit=1.0), seed=0)
     x, y = np.array([-560.0, 610.0]), np.array([-100.0, 20.0])
     centre = learner.memory.centre(learner.memory.cell(x))
     assert np.array_equal(centre, [-575.0, 625.0])     # cell (18, 42)
@@ -392,14 +392,30 @@ def test_exploration_after_quiet_steps(social: SocialPositioning) -> None:
     assert np.array_equal(learner.act(x), learner.output([x])[0])
 
 
-def test_no_exploration_by_default(social: SocialPositioning, assert_same_state) -> None:
-    learner = Learner(social, seed=0)
+def test_faithful_config_never_probes(social: SocialPositioning, assert_same_state) -> None:
+    learner = Learner(social, LearnerConfig.faithful(), seed=0)
     x = np.array([1000.0, -1000.0])
     for _ in range(15):
         learner.observe(x, [0.0, 0.0], x, 0.0)
     before = learner.state_dict()
     assert np.array_equal(learner.act(x), learner.output([x])[0])
     assert_same_state(before, learner.state_dict())
+
+
+def test_default_config_probes_after_quiet_steps(social: SocialPositioning) -> None:
+    learner = Learner(social, seed=0)
+    x = np.array([1000.0, -1000.0])
+    wait = learner.config.exploration_after
+    for _ in range(wait - 1):
+        learner.observe(x, [0.0, 0.0], x, 0.0)
+    assert np.array_equal(learner.act(x), learner.output([x])[0])   # not quiet long enough
+    learner.observe(x, [0.0, 0.0], x, 0.0)
+    probe = learner.act(x)
+    assert not np.array_equal(probe, learner.output([x])[0])        # now it probes
+    assert np.all(np.abs(probe) <= social.control_limit)
+    # a probe that finds nothing better doubles the wait before the next one (backoff 2)
+    learner.observe(x, probe, x, 0.0)
+    assert learner.probe_wait == 2 * wait
 
 
 def test_bad_state_does_not_draw_exploration(social: SocialPositioning,

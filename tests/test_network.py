@@ -173,3 +173,30 @@ def test_train_on_nothing_is_a_no_op() -> None:
     net.train(empty, torch.zeros((0, 2), dtype=DTYPE), torch.zeros(0, dtype=DTYPE), lr, True)
     for name, value in net.parameters().items():
         assert torch.equal(value, before[name])
+
+
+def test_normalised_step_corrects_the_given_share_of_the_error() -> None:
+    # Normalised steps: Δw = r e ∇o / |∇o|^2, so to first order the output at the pattern
+    # moves by r e. With r = 0.001 the second-order rest is far below 1% of that.
+    net = AxisNetworks(2, 2, 10, 0.3, 0.3, torch.Generator().manual_seed(4))
+    U = torch.tensor([[0.2, -0.4]], dtype=torch.float64)
+    T = torch.tensor([[0.5, -0.3]], dtype=torch.float64)
+    before = net.forward(U).clone()
+    rate = torch.tensor([0.001, 0.001], dtype=torch.float64)
+    net.train(U, T, torch.ones(1, dtype=torch.float64), rate, True, normalised=True)
+    moved = (net.forward(U) - before)[0].numpy()
+    expected = 0.001 * (T - before)[0].numpy()
+    assert np.allclose(moved, expected, rtol=1e-2)
+
+
+def test_normalised_step_never_corrects_more_than_the_whole_error() -> None:
+    # rate x weight = 0.5 x 7.39 > 1 is capped at 1: one step lands near the target, not
+    # 3.7 times past it.
+    net = AxisNetworks(2, 1, 10, 0.3, 0.1, torch.Generator().manual_seed(5))
+    U = torch.tensor([[0.1, 0.1]], dtype=torch.float64)
+    T = torch.tensor([[0.05]], dtype=torch.float64)
+    before = float(net.forward(U)[0, 0])
+    net.train(U, T, torch.tensor([math.exp(2.0)], dtype=torch.float64),
+              torch.tensor([0.5], dtype=torch.float64), True, normalised=True)
+    after = float(net.forward(U)[0, 0])
+    assert abs(after - 0.05) < 0.2 * abs(before - 0.05)

@@ -33,6 +33,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--seed", type=int, default=0, help="seed (default 0)")
     run.add_argument("--out", type=Path, default=None,
                      help="output folder (default runs/PREFERENCE-SYSTEM-sSEED)")
+    run.add_argument("--faithful", action="store_true",
+                     help="the thesis's method as written (plain steps, no probes)")
     run.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
 
     bench = sub.add_parser("bench", help="measure steps per second and a run's wall time")
@@ -46,9 +48,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from uwl.config import LearnerConfig
     from uwl.social_run import run_social, write_run
 
-    outcome = run_social(args.preference, args.system, args.walks, args.steps, args.seed)
+    config = LearnerConfig.faithful(args.system) if args.faithful else None
+    outcome = run_social(args.preference, args.system, args.walks, args.steps, args.seed,
+                         config=config)
     name = outcome.report["preference"]
     out = args.out or Path("runs") / f"{name}-{args.system}-s{args.seed}"
     write_run(outcome, out, figures=not args.no_figures)

@@ -47,18 +47,21 @@ class LearnerConfig:
     epoch: Epoch = "pattern"
     """``"pattern"``: the thesis's incremental epoch, pattern by pattern (5.4.1).
     ``"batched"``: one step on the summed gradient of the same error with the same rate."""
-    normalised_step: bool = False
+    input_range: float = 1.0
+    """The state box is scaled to ``[-input_range, input_range]`` at the networks' inputs;
+    the thesis does not say how it scaled them."""
+    normalised_step: bool = True
     """Divide each pattern's step by the squared gradient norm of the network's output, so a
     rate r corrects the share r of that pattern's error (normalised least mean squares) and
     the thesis's rate limits do not depend on how the inputs are scaled. Capped so that no
     step corrects more than the whole error. Not in the thesis."""
-    init_scale: float = 0.1
+    init_scale: float = 0.3
     """Half-width of the uniform range the initial weights are drawn from ("small random")."""
     replace_ties: bool = False
     """Rules 8-6 and 8-7 also replace a target on an equal gain (``>=`` for ``>``), so on a
     quantised surface the newest of equally good moves is kept, not the first. Not in the
     thesis."""
-    exploration: float = 0.0
+    exploration: float = 0.05
     """Standard deviation, as a share of K, of a probe: a random move added to the output
     once no feedback has come for a while. 0 (the thesis) never probes. Not in the thesis."""
     exploration_after: int = 10
@@ -84,7 +87,7 @@ class LearnerConfig:
         if self.exploration_backoff < 1:
             raise UwlInputError(f"exploration_backoff must be >= 1, got "
                                 f"{self.exploration_backoff}")
-        for name in ("activation_alpha", "init_scale"):
+        for name in ("activation_alpha", "init_scale", "input_range"):
             if not getattr(self, name) > 0:
                 raise UwlInputError(f"{name} must be > 0, got {getattr(self, name)}")
         for name in ("adaptive_limit", "adaptive_beta", "reactive_limit", "reactive_beta",
@@ -101,6 +104,15 @@ class LearnerConfig:
     def reactive(self) -> bool:
         """Whether the reactive thread runs."""
         return "R" in self.system
+
+    @classmethod
+    def faithful(cls, system: System = "AR") -> LearnerConfig:
+        """The thesis's method as written: plain backpropagation steps, no probes, no tie
+        replacement, with the open values (H, the initial weights) at their measured best
+        for that method."""
+        return cls(system=system, adaptive_limit=constants.FAITHFUL_ADAPTIVE_LIMIT,
+                   normalised_step=False, exploration=0.0, replace_ties=False,
+                   init_scale=constants.FAITHFUL_INIT_SCALE)
 
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain JSON values."""

@@ -20,5 +20,10 @@ REACTIVE_BETA = 0.2
 REACTIVE_DECAY = 0.2
 #: c, the reactive window in steps (6-1).
 REACTIVE_WINDOW = 10
-#: H, the adaptive learning-rate limit (5-10). Not given by the thesis: chosen by a sweep.
-ADAPTIVE_LIMIT = 1.0
+#: H, the adaptive learning-rate limit (5-10). Not given by the thesis: chosen by a sweep
+#: (docs/choices.md) for uwl's default, normalised steps.
+ADAPTIVE_LIMIT = 3.0
+#: H for the thesis's plain backpropagation steps, chosen by a sweep (docs/choices.md).
+FAITHFUL_ADAPTIVE_LIMIT = 1.0
+#: Initial weights for the plain steps, chosen by a sweep (docs/choices.md).
+FAITHFUL_INIT_SCALE = 0.3

@@ -71,7 +71,7 @@ class Learner:
         self._probing = False  # the last act() added a probe
         self._window: deque[tuple[int, FloatArray]] = deque(maxlen=cfg.reactive_window + 1)
         self._mid = (plant.state_high + plant.state_low) / 2.0
-        self._half = (plant.state_high - plant.state_low) / 2.0
+        self._half = (plant.state_high - plant.state_low) / (2.0 * cfg.input_range)
         self._use_h = plant.has_inverse and cfg.secondary_rule
 
     # -- the two verbs --------------------------------------------------------------------------

@@ -54,7 +54,7 @@ def run_social(preference: str, system: System = "AR", walks: int = 40, steps: i
     plant = SocialPositioning(pref)
     cfg = config if config is not None else LearnerConfig(system=system)
     learner = Learner(plant, cfg, seed=seed)
-    protocol = WalkProtocol(walks=walks, steps=steps)
+    protocol = WalkProtocol(walks=walks, steps=steps, hold=min(20, steps))
     record = Record()
     with progress(walks, f"{pref.name} {cfg.system}", show_progress) as bar:
         results = run_walks(learner, plant, RewardTeacher(plant.reward), protocol, seed=seed,

@@ -1,0 +1,8 @@
+site_name: uwl — using-while-learning control
+theme:
+  name: material
+nav:
+  - Home: index.md
+  - Tutorial: tutorial.md
+  - Social positioning: social-positioning.md
+  - Choices and measurements: choices.md
