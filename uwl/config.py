@@ -61,7 +61,7 @@ class LearnerConfig:
     """Rules 8-6 and 8-7 also replace a target on an equal gain (``>=`` for ``>``), so on a
     quantised surface the newest of equally good moves is kept, not the first. Not in the
     thesis."""
-    exploration: float = 0.05
+    exploration: float = constants.EXPLORATION
     """Standard deviation, as a share of K, of a probe: a random move added to the output
     once no feedback has come for a while. 0 (the thesis) never probes. Not in the thesis."""
     exploration_after: int = 10

@@ -27,3 +27,5 @@ ADAPTIVE_LIMIT = 3.0
 FAITHFUL_ADAPTIVE_LIMIT = 1.0
 #: Initial weights for the plain steps, chosen by a sweep (docs/choices.md).
 FAITHFUL_INIT_SCALE = 0.3
+#: Probe size as a share of K (not in the thesis), chosen by a sweep (docs/choices.md).
+EXPLORATION = 0.3
