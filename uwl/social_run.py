@@ -49,7 +49,10 @@ def summary(results: list[WalkResult]) -> dict[str, Any]:
 def run_social(preference: str, system: System = "AR", walks: int = 40, steps: int = 400,
                seed: int = 0, config: LearnerConfig | None = None, show_progress: bool | None
                = None) -> RunOutcome:
-    """Learn a preference from scratch over a walk protocol and report each walk."""
+    """Learn a preference from scratch over a walk protocol and report each walk.
+
+    ``config`` overrides ``system``: with a config given, its own ``system`` is used.
+    """
     pref = load_preference(preference)
     plant = SocialPositioning(pref)
     cfg = config if config is not None else LearnerConfig(system=system)
