@@ -6,3 +6,6 @@ nav:
   - Tutorial: tutorial.md
   - Social positioning: social-positioning.md
   - Choices and measurements: choices.md
+  - Reproducing the thesis: reproduction.md
+  - Comparison with RL baselines: comparison.md
+  - Pole balancing and model plants: pole-balancing.md

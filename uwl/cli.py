@@ -1,4 +1,4 @@
-"""The ``uwl`` command line: ``uwl run`` and ``uwl bench``."""
+"""The ``uwl`` command line: ``uwl run``, ``uwl reproduce``, ``uwl compare`` and ``uwl bench``."""
 
 from __future__ import annotations
 
@@ -44,6 +44,35 @@ def build_parser() -> argparse.ArgumentParser:
                        help="walks in the timed full run (default 40)")
     bench.add_argument("--seed", type=int, default=0)
     bench.add_argument("--out", type=Path, default=None, help="also write the figures as JSON")
+    bench.add_argument("--vs", choices=("sac",), default=None,
+                       help="also time a general RL learner side by side on the same plant")
+
+    from uwl.reproduce import PROTOCOLS
+
+    rep = sub.add_parser("reproduce", help="run one of the thesis's experiments over seeds")
+    rep.add_argument("name", choices=sorted(PROTOCOLS), metavar="NAME",
+                     help="; ".join(f"{k}: {v[1]}" for k, v in sorted(PROTOCOLS.items())))
+    rep.add_argument("--seeds", type=_positive, default=20, help="seeds (default 20)")
+    rep.add_argument("--first-seed", type=int, default=0, help="the first seed (default 0)")
+    rep.add_argument("--out", type=Path, default=None, help="output folder "
+                     "(default runs/reproduce/NAME)")
+    rep.add_argument("--jobs", type=_positive, default=None,
+                     help="worker processes (default: the machine's cores)")
+    rep.add_argument("--quick", action="store_true",
+                     help="a tiny budget that only checks the protocol runs")
+    rep.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+
+    cmp = sub.add_parser("compare", help="uwl against linear reward-inaction, SAC, PPO and "
+                         "the oracle on one preference")
+    cmp.add_argument("preference", help="a built-in name or a TOML file")
+    cmp.add_argument("--seeds", type=_positive, default=5, help="seeds (default 5)")
+    cmp.add_argument("--first-seed", type=int, default=0, help="the first seed (default 0)")
+    cmp.add_argument("--out", type=Path, default=None,
+                     help="output folder (default runs/compare/PREFERENCE)")
+    cmp.add_argument("--jobs", type=_positive, default=None,
+                     help="worker processes (default: the machine's cores)")
+    cmp.add_argument("--quick", action="store_true",
+                     help="a tiny budget that only checks the harness runs")
     return parser
 
 
@@ -72,7 +101,32 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _reproduce(args: argparse.Namespace) -> int:
+    from uwl.parallel import default_jobs
+    from uwl.reproduce import ReproduceOptions, reproduce
+
+    out = args.out or Path("runs") / "reproduce" / args.name
+    options = ReproduceOptions(seeds=args.seeds, out=out, first_seed=args.first_seed,
+                               jobs=args.jobs or default_jobs(), quick=args.quick,
+                               figures=not args.no_figures)
+    summary = reproduce(args.name, options)
+    for line in summary.get("headline", []):
+        print(line)
+    print(f"{args.name}: {args.seeds} seeds; wrote {out / 'summary.json'}")
+    return 0
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from uwl.compare import compare_cli
+
+    return int(compare_cli(args))
+
+
 def _bench(args: argparse.Namespace) -> int:
+    if args.vs is not None:
+        from uwl.bench_vs import bench_vs_cli
+
+        return int(bench_vs_cli(args))
     from uwl.bench import bench, format_bench, write_bench
 
     figures = bench(args.steps, args.walks, args.seed)
@@ -87,9 +141,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        if args.command == "run":
-            return _run(args)
-        return _bench(args)
+        commands = {"run": _run, "reproduce": _reproduce, "compare": _compare,
+                    "bench": _bench}
+        return commands[args.command](args)
     except UwlInputError as exc:
         print(f"uwl: error: {exc}", file=sys.stderr)
         return 2

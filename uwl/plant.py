@@ -90,6 +90,10 @@ class Plant(ABC):
     def reward(self, x: FloatArray) -> float:
         """The reward ``r(x)`` in [0, 1] of state ``x`` (3-1)."""
 
+    def failed(self, x: FloatArray) -> bool:
+        """Whether state ``x`` ends an episode (a fallen pole, say); never, by default."""
+        return False
+
     # -- stepping --------------------------------------------------------------------------
     def bounds(self) -> tuple[FloatArray, FloatArray]:
         """The region the state may be in; the state box unless a plant narrows it."""

@@ -1,0 +1,1 @@
+"""Baselines that uwl is measured against: learners with uwl's interface, and general RL."""
