@@ -23,7 +23,7 @@ def test_registered_social_env_passes_the_checker(preference: str) -> None:
 
 def test_action_is_scaled_to_the_control_limit_and_reward_is_delta() -> None:
     plant = SocialPositioning("one-peak")
-    env = PlantEnv(plant, max_steps=5)
+    env = PlantEnv(plant, max_steps=5, hold=1)
     env.reset(seed=0, options={"start": [0.0, 0.0]})
     obs, reward, terminated, truncated, info = env.step(np.array([-0.5, 1.0], np.float32))
     assert np.allclose(env.state, [-250.0, 500.0])

@@ -107,8 +107,14 @@ class PlantEnv(gymnasium.Env[Observation, Observation]):
     # -- gymnasium API ---------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[Observation, dict[str, Any]]:
-        """Start an episode; ``options={"start": x}`` fixes its start state."""
+        """Start an episode; ``options={"start": x}`` fixes its start state.
+
+        A ``seed`` restarts the sequence of starts, slope starts first, so that the same
+        seed gives the same episodes.
+        """
         super().reset(seed=seed)
+        if seed is not None:
+            self.episodes = 0
         options = options or {}
         if "start" in options:
             start = np.asarray(options["start"], dtype=np.float64).reshape(-1)
