@@ -1,0 +1,385 @@
+"""``uwl reproduce ch8-pole``: balancing a pole on a cart, learnt online (8.2.2.2, 8.3.2).
+
+The thesis proposes its framework for pole balancing but never ran it. The protocol:
+
+- Every episode starts near upright (each state drawn from ``U(-0.05, 0.05)``) and ends at
+  a fall (``|θ| > 12°``, a velocity leaving its box, or in the 4-state variant the track's
+  end) or after :data:`EPISODE_STEPS` steps. The learner learns online from its first step,
+  with no pre-training, from ΔR of reward (8-10); its weights carry over between episodes.
+- Per seed and configuration: the falls before the first full episode, the environment
+  steps until it ended, the steps balanced per episode, and the regret ``Σ (1 - r)`` per
+  step. A run stops at its first full episode or after its step budget.
+- Configurations: uwl's System A and A-R, each with rule 8-7 (through ``h``, 8-9) and with
+  rule 8-6 alone (the open question of 8.3.2); the thesis's faithful method; SAC from
+  stable-baselines3 on ``uwl/CartPoleForce-v0`` under the same episode rules.
+- References: LQR from python-control on the model linearised at the upright (the
+  model-based limit, whose regret is the floor), and the one-step greedy controller that
+  knows the model and picks, each step, the force with the best ΔR: the policy that rules
+  8-6 and 8-7 collect targets for.
+
+Results are cached per seed and configuration under ``OUT/seed-S/NAME.json``, so a run
+that stopped continues where it was, and a part (SAC, say) can run in its own process:
+``python -m uwl.reproduce.ch8_pole --only sac --seeds 3 --out DIR``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uwl.checkpoint import atomic_write_bytes
+from uwl.config import LearnerConfig
+from uwl.errors import UwlInputError
+from uwl.parallel import map_seeds
+from uwl.reproduce import ReproduceOptions
+
+EPISODE_STEPS = 10_000
+"""A full episode: the pole balanced this many steps (200 s at dt = 0.02 s)."""
+UWL_BUDGET = 20_000
+"""Environment steps a uwl run may take: the target is a full episode within them."""
+SAC_BUDGET = 30_000
+"""Environment steps a SAC run may take (about 10 minutes of one free CPU core)."""
+SAC_SEEDS = 3
+"""SAC runs on the first seeds only: it costs about 100 times what uwl does per step."""
+GREEDY_EPISODES = 10
+"""Episodes of the one-step greedy reference per seed."""
+GREEDY_FORCES = 201
+"""Forces the greedy reference tries each step, evenly over [-K, K]."""
+LQR_Q_WEIGHTS = (12.0, 0.25, 1.25)
+"""LQR's state weights: the quadratic form of (8-10); 0.25 on x_c in the 4-state variant."""
+LQR_R = 0.01
+"""LQR's control weight (N⁻²): a 10 N force costs as much as a 0.29 rad tilt."""
+QUICK_EPISODE_STEPS = 100
+QUICK_BUDGET = 300
+CURVE_EPISODES = 600
+"""Episodes kept per run in the summary's curves (the runs' totals count them all)."""
+
+
+@dataclass(frozen=True)
+class UwlRun:
+    """One uwl configuration of the protocol."""
+
+    name: str
+    label: str
+    config: LearnerConfig
+
+
+def uwl_runs() -> list[UwlRun]:
+    """The uwl configurations, in the order the report lists them."""
+    base = LearnerConfig()
+    faithful = LearnerConfig.faithful("AR")
+    return [
+        UwlRun("A", "uwl A, rules 8-6 + 8-7", replace(base, system="A")),
+        UwlRun("A-no-8-7", "uwl A, rule 8-6 alone", replace(base, system="A",
+                                                             secondary_rule=False)),
+        UwlRun("AR", "uwl A-R, rules 8-6 + 8-7", replace(base, system="AR")),
+        UwlRun("AR-no-8-7", "uwl A-R, rule 8-6 alone", replace(base, system="AR",
+                                                               secondary_rule=False)),
+        UwlRun("AR-faithful", "thesis as written, A-R, 8-6 + 8-7", faithful),
+    ]
+
+
+def _starts(seed: int, variant: int) -> np.random.Generator:
+    # the same sequence of starts for every configuration of one seed
+    return np.random.default_rng([seed, 8, variant])
+
+
+def _record(episodes: list[int], regret: float, steps: int, episode_steps: int,
+            wall_s: float) -> dict[str, Any]:
+    full = [i for i, n in enumerate(episodes) if n >= episode_steps]
+    first = full[0] if full else None
+    return {
+        "episodes": len(episodes),
+        "steps": steps,
+        "balanced": first is not None,
+        "falls_before": first if first is not None else len(episodes),
+        "steps_to_balance": (sum(episodes[: first + 1]) if first is not None else None),
+        "longest": max(episodes) if episodes else 0,
+        "regret_per_step": regret / max(steps, 1),
+        "episode_steps": episodes[:CURVE_EPISODES],
+        "wall_s": wall_s,
+    }
+
+
+def run_uwl(run: UwlRun, seed: int, variant: int = 3, budget: int = UWL_BUDGET,
+            episode_steps: int = EPISODE_STEPS) -> dict[str, Any]:
+    """One uwl run: episodes from near upright, online from the first step, until the
+    first full episode or ``budget`` environment steps."""
+    from plants.cart_pole import CartPole
+    from uwl.learner import Learner
+    from uwl.teacher import RewardTeacher
+
+    plant = CartPole(variant)  # type: ignore[arg-type]
+    learner = Learner(plant, run.config, seed=seed)
+    teacher = RewardTeacher(plant.reward)
+    rng = _starts(seed, variant)
+    episodes: list[int] = []
+    steps, regret = 0, 0.0
+    start = time.perf_counter()
+    while steps < budget:
+        x = plant.sample_start(rng)
+        n = 0
+        while True:
+            y = learner.act(x)
+            x_next, _ = plant.step(x, y)
+            learner.observe(x, y, x_next, teacher.feedback(x, x_next))
+            x = x_next
+            n += 1
+            steps += 1
+            regret += 1.0 - plant.reward(x)
+            if plant.failed(x) or n >= episode_steps or steps >= budget:
+                break
+        episodes.append(n)
+        if n >= episode_steps:
+            break
+    return _record(episodes, regret, steps, episode_steps, time.perf_counter() - start)
+
+
+def run_lqr(seed: int, variant: int = 3, episode_steps: int = EPISODE_STEPS
+            ) -> dict[str, Any]:
+    """LQR (``control.lqr`` at the upright) on the seed's first start: one episode."""
+    from plants.cart_pole import CartPole
+    from uwl.lqr import lqr_controller
+
+    plant = CartPole(variant)  # type: ignore[arg-type]
+    weights = list(LQR_Q_WEIGHTS) + ([0.25] if variant == 4 else [])
+    ctrl = lqr_controller(plant, np.diag(weights), [[LQR_R]], plant.dt)
+    x = plant.sample_start(_starts(seed, variant))
+    regret, n = 0.0, 0
+    start = time.perf_counter()
+    while n < episode_steps:
+        x, _ = plant.step(x, ctrl.act(x))
+        n += 1
+        regret += 1.0 - plant.reward(x)
+        if plant.failed(x):
+            break
+    rec = _record([n], regret, n, episode_steps, time.perf_counter() - start)
+    rec["gain"] = ctrl.gain.tolist()
+    rec["closed_loop_radius"] = float(np.max(np.abs(np.linalg.eigvals(ctrl.closed_loop()))))
+    return rec
+
+
+def run_greedy(seed: int, variant: int = 3, episode_steps: int = EPISODE_STEPS,
+               episodes: int = GREEDY_EPISODES) -> dict[str, Any]:
+    """The one-step greedy controller with the exact model: each step the force, of
+    :data:`GREEDY_FORCES` over ``[-K, K]``, whose next state has the best reward (8-10).
+
+    Rule 8-6 keeps, per memory cell, the move with the best ΔR seen there, so this is the
+    controller those targets approach as the memory fills: the best the rules can teach.
+    """
+    from plants.cart_pole import CartPole
+
+    plant = CartPole(variant)  # type: ignore[arg-type]
+    forces = np.linspace(-plant.force_limit, plant.force_limit, GREEDY_FORCES)
+    rng = _starts(seed, variant)
+    lengths: list[int] = []
+    regret, steps = 0.0, 0
+    start = time.perf_counter()
+    for _ in range(episodes):
+        x = plant.sample_start(rng)
+        n = 0
+        while n < episode_steps:
+            best = max(forces, key=lambda f: plant.reward(plant.step(x, [f])[0]))
+            x, _ = plant.step(x, [best])
+            n += 1
+            regret += 1.0 - plant.reward(x)
+            if plant.failed(x):
+                break
+        lengths.append(n)
+        steps += n
+        if n >= episode_steps:
+            break
+    return _record(lengths, regret, steps, episode_steps, time.perf_counter() - start)
+
+
+def run_sac(seed: int, variant: int = 3, budget: int = SAC_BUDGET,
+            episode_steps: int = EPISODE_STEPS) -> dict[str, Any]:
+    """SAC (stable-baselines3 defaults) on ``uwl/CartPoleForce-v0``, rewarded by the level
+    r(x) of (8-10) each step, until its first full episode or ``budget`` steps."""
+    import torch
+
+    from plants.cart_pole import cart_pole_env
+    from uwl.baselines.sb3 import train_sb3
+
+    torch.set_num_threads(1)
+    env = cart_pole_env(variant, max_steps=episode_steps, reward="level")  # type: ignore[arg-type]
+
+    def done(eps: list[dict[str, Any]]) -> bool:
+        return bool(eps[-1]["success"])
+
+    run = train_sb3("sac", env, budget, seed=seed, stop_when=done, show_progress=False)
+    lengths = [int(e["steps"]) for e in run.episodes]
+    regret = sum(float(e["regret"]) for e in run.episodes)
+    rec = _record(lengths, regret, run.steps, episode_steps, run.wall_s)
+    rec["regret_per_step"] = regret / max(sum(lengths), 1)
+    rec["s_per_step"] = run.compute_s_per_step
+    return rec
+
+
+# -- caching and the protocol ------------------------------------------------------------------
+def _cached(path: Path, key: dict[str, Any], work: Callable[[], dict[str, Any]]
+            ) -> dict[str, Any]:
+    if path.exists():
+        data: dict[str, Any] = json.loads(path.read_text())
+        if data.get("key") == key:
+            return data
+    result = {"key": key, **work()}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_bytes(path, (json.dumps(result) + "\n").encode())
+    return result
+
+
+def _seed_task(seed: int, out: Path, parts: tuple[str, ...], quick: bool) -> dict[str, Any]:
+    episode = QUICK_EPISODE_STEPS if quick else EPISODE_STEPS
+    budget = QUICK_BUDGET if quick else UWL_BUDGET
+    folder = out / f"seed-{seed}"
+    res: dict[str, Any] = {}
+    base = {"episode": episode, "quick": quick}
+    if "lqr" in parts:
+        for v in (3, 4):
+            res[f"lqr-{v}"] = _cached(folder / f"lqr-{v}.json", {**base, "variant": v},
+                                      partial(run_lqr, seed, v, episode))
+    if "greedy" in parts:
+        res["greedy"] = _cached(folder / "greedy.json", base,
+                                partial(run_greedy, seed, 3, episode,
+                                        2 if quick else GREEDY_EPISODES))
+    if "uwl" in parts:
+        for run in uwl_runs():
+            key = {**base, "budget": budget, "config": run.config.to_dict()}
+            res[run.name] = _cached(folder / f"{run.name}.json", key,
+                                    partial(run_uwl, run, seed, 3, budget, episode))
+    if "track" in parts:
+        run = uwl_runs()[2]
+        key = {**base, "budget": budget, "config": run.config.to_dict(), "variant": 4}
+        res["AR-track"] = _cached(folder / "AR-track.json", key,
+                                  partial(run_uwl, run, seed, 4, budget, episode))
+    if "sac" in parts:
+        sac_budget = QUICK_BUDGET if quick else SAC_BUDGET
+        key = {**base, "budget": sac_budget}
+        try:
+            import stable_baselines3  # noqa: F401
+        except ImportError:
+            res["sac"] = {"skipped": "stable-baselines3 is not installed"}
+        else:
+            res["sac"] = _cached(folder / "sac.json", key,
+                                 partial(run_sac, seed, 3, sac_budget, episode))
+    return res
+
+
+PARTS = ("lqr", "greedy", "uwl", "track", "sac")
+
+
+def run_parts(options: ReproduceOptions, parts: tuple[str, ...] = PARTS) -> dict[str, Any]:
+    """Run (or read from the cache) the protocol's parts and summarise them."""
+    unknown = sorted(set(parts) - set(PARTS))
+    if unknown:
+        raise UwlInputError(f"unknown parts {unknown}; expected some of {', '.join(PARTS)}")
+    seeds = options.seed_list
+    track_seeds = seeds[: max(1, len(seeds) // 2)]
+    per_seed: dict[int, dict[str, Any]] = {}
+    main = tuple(p for p in parts if p not in ("sac", "track"))
+    task = partial(_seed_task, out=options.out, parts=main, quick=options.quick)
+    for seed, res in zip(seeds, map_seeds(task, seeds, options.jobs), strict=True):
+        per_seed[seed] = res
+    if "track" in parts:
+        task = partial(_seed_task, out=options.out, parts=("track",), quick=options.quick)
+        for seed, res in zip(track_seeds, map_seeds(task, track_seeds, options.jobs),
+                             strict=True):
+            per_seed[seed].update(res)
+    if "sac" in parts:
+        sac_seeds = seeds[:SAC_SEEDS]
+        task = partial(_seed_task, out=options.out, parts=("sac",), quick=options.quick)
+        for seed, res in zip(sac_seeds, map_seeds(task, sac_seeds, options.jobs),
+                             strict=True):
+            per_seed[seed].update(res)
+    return summarise(per_seed, options.quick)
+
+
+def _stats(values: list[float]) -> dict[str, float | int | None]:
+    if not values:
+        return {"n": 0, "median": None, "min": None, "max": None}
+    return {"n": len(values), "median": float(np.median(values)), "min": float(min(values)),
+            "max": float(max(values))}
+
+
+def summarise(per_seed: dict[int, dict[str, Any]], quick: bool) -> dict[str, Any]:
+    """Per configuration: how many seeds balanced, falls and steps to the first full
+    episode, regret per step; the per-seed records with their curves."""
+    names = [r.name for r in uwl_runs()] + ["AR-track", "sac", "greedy", "lqr-3", "lqr-4"]
+    configs: dict[str, Any] = {}
+    for name in names:
+        recs = [(s, r[name]) for s, r in per_seed.items()
+                if name in r and "skipped" not in r[name]]
+        if not recs:
+            continue
+        balanced = [rec for _, rec in recs if rec["balanced"]]
+        configs[name] = {
+            "seeds": [s for s, _ in recs],
+            "balanced": len(balanced),
+            "falls_before": _stats([float(rec["falls_before"]) for _, rec in recs]),
+            "steps_to_balance": _stats([float(rec["steps_to_balance"]) for rec in balanced]),
+            "steps_run": _stats([float(rec["steps"]) for _, rec in recs]),
+            "longest": _stats([float(rec["longest"]) for _, rec in recs]),
+            "regret_per_step": _stats([float(rec["regret_per_step"]) for _, rec in recs]),
+            "wall_s": _stats([float(rec["wall_s"]) for _, rec in recs]),
+            "runs": {str(s): {k: v for k, v in rec.items() if k != "key"} for s, rec in recs},
+        }
+    labels = {r.name: r.label for r in uwl_runs()}
+    labels.update({"AR-track": "uwl A-R, 8-6 + 8-7, 4 states on a track",
+                   "sac": "SAC (stable-baselines3)", "greedy": "one-step greedy, exact model",
+                   "lqr-3": "LQR, 3 states", "lqr-4": "LQR, 4 states on a track"})
+    headline = []
+    for name, c in configs.items():
+        med = c["steps_to_balance"]["median"]
+        headline.append(f"{labels[name]}: {c['balanced']}/{len(c['seeds'])} seeds balanced "
+                        f"{EPISODE_STEPS if not quick else QUICK_EPISODE_STEPS} steps"
+                        + (f", median {med:.0f} env steps" if med is not None else "")
+                        + f"; longest episode median {c['longest']['median']:.0f}")
+    return {"episode_steps": QUICK_EPISODE_STEPS if quick else EPISODE_STEPS,
+            "uwl_budget": QUICK_BUDGET if quick else UWL_BUDGET,
+            "sac_budget": QUICK_BUDGET if quick else SAC_BUDGET,
+            "labels": labels, "configs": configs, "headline": headline}
+
+
+def ch8_pole(options: ReproduceOptions) -> dict[str, Any]:
+    """The whole protocol; draws the figures and writes ``OUT/pole-balancing.md``."""
+    summary = run_parts(options)
+    if options.figures:
+        from uwl.reproduce.ch8_pole_doc import write_report
+
+        write_report(summary, options.out / "pole-balancing.md", options.out / "figures")
+    return summary
+
+
+PROTOCOL_FUNCTIONS: dict[str, Callable[[ReproduceOptions], dict[str, Any]]] = {
+    "ch8-pole": ch8_pole,
+}
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Run some parts of the protocol into its cache: ``--only sac`` and so on."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else "")
+    parser.add_argument("--only", nargs="+", choices=PARTS, default=list(PARTS))
+    parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--first-seed", type=int, default=0)
+    parser.add_argument("--out", type=Path, default=Path("runs/ch8-pole"))
+    parser.add_argument("--jobs", type=int, default=1)
+    parser.add_argument("--quick", action="store_true")
+    args = parser.parse_args(argv)
+    options = ReproduceOptions(seeds=args.seeds, first_seed=args.first_seed, out=args.out,
+                               jobs=args.jobs, quick=args.quick, figures=False)
+    summary = run_parts(options, tuple(args.only))
+    for line in summary["headline"]:
+        print(line)
+
+
+if __name__ == "__main__":
+    main()
