@@ -48,7 +48,14 @@ UWL_BUDGET = 20_000
 SAC_BUDGET = 30_000
 """Environment steps a SAC run may take (about 10 minutes of one free CPU core)."""
 SAC_SEEDS = 3
-"""SAC runs on the first seeds only: it costs about 100 times what uwl does per step."""
+"""SAC runs on the first seeds only: it costs about 30 times what uwl does per step."""
+FAITHFUL_SEEDS = 5
+"""The thesis's faithful method runs on the first seeds only (compute)."""
+TRACK_SEEDS = 3
+"""The 4-state variant runs on the first seeds only (compute)."""
+STOP_RULE = "until-full-or-hopeless"
+"""A uwl run stops at its first full episode, or as soon as none can end within the
+budget: when the steps left are fewer than a full episode needs beyond the current one."""
 GREEDY_EPISODES = 10
 """Episodes of the one-step greedy reference per seed."""
 GREEDY_FORCES = 201
@@ -112,7 +119,8 @@ def _record(episodes: list[int], regret: float, steps: int, episode_steps: int,
 def run_uwl(run: UwlRun, seed: int, variant: int = 3, budget: int = UWL_BUDGET,
             episode_steps: int = EPISODE_STEPS) -> dict[str, Any]:
     """One uwl run: episodes from near upright, online from the first step, until the
-    first full episode or ``budget`` environment steps."""
+    first full episode, or until none can end within ``budget`` environment steps (an
+    episode that starts with fewer than ``episode_steps`` steps left cannot)."""
     from plants.cart_pole import CartPole
     from uwl.learner import Learner
     from uwl.teacher import RewardTeacher
@@ -127,6 +135,8 @@ def run_uwl(run: UwlRun, seed: int, variant: int = 3, budget: int = UWL_BUDGET,
     while steps < budget:
         x = plant.sample_start(rng)
         n = 0
+        if budget - steps < episode_steps:  # no full episode can end within the budget
+            break
         while True:
             y = learner.act(x)
             x_next, _ = plant.step(x, y)
@@ -140,7 +150,11 @@ def run_uwl(run: UwlRun, seed: int, variant: int = 3, budget: int = UWL_BUDGET,
         episodes.append(n)
         if n >= episode_steps:
             break
-    return _record(episodes, regret, steps, episode_steps, time.perf_counter() - start)
+    rec = _record(episodes, regret, steps, episode_steps, time.perf_counter() - start)
+    rec["patterns"] = len(learner.memory)
+    rec["updates"] = {rule: sum(1 for u in learner.memory.updates if u.rule == rule)
+                      for rule in ("8-6", "8-7")}
+    return rec
 
 
 def run_lqr(seed: int, variant: int = 3, episode_steps: int = EPISODE_STEPS
@@ -224,6 +238,31 @@ def run_sac(seed: int, variant: int = 3, budget: int = SAC_BUDGET,
     return rec
 
 
+def greedy_analysis() -> dict[str, Any]:
+    """The one-step greedy controller on (8-10), linearised at the upright, against LQR.
+
+    Near the upright, maximising r(x') is minimising ``x'ᵀ W x'`` with ``W`` the weights of
+    (8-10) and ``x' = A_d x + B_d F``, so the greedy force is ``F = -K_g x`` with
+    ``K_g = (B_dᵀ W B_d)⁻¹ B_dᵀ W A_d``. Returns both gains and the spectral radius of each
+    closed loop ``A_d - B_d K``: above 1, the controller lets the pole fall.
+    """
+    from plants.cart_pole import CartPole
+    from uwl.lqr import lqr_controller
+
+    plant = CartPole(3)
+    ctrl = lqr_controller(plant, np.diag(LQR_Q_WEIGHTS), [[LQR_R]], plant.dt)
+    A_d, B_d = ctrl.lin.A_d, ctrl.lin.B_d
+    W = np.diag(plant.reward_weights)
+    K_g = np.linalg.solve(B_d.T @ W @ B_d, B_d.T @ W @ A_d)
+
+    def radius(K: np.ndarray) -> float:
+        return float(np.max(np.abs(np.linalg.eigvals(A_d - B_d @ K))))
+
+    return {"greedy_gain": K_g.ravel().tolist(), "greedy_radius": radius(K_g),
+            "lqr_gain": ctrl.gain.ravel().tolist(), "lqr_radius": radius(ctrl.gain),
+            "open_loop_radius": float(np.max(np.abs(np.linalg.eigvals(A_d))))}
+
+
 # -- caching and the protocol ------------------------------------------------------------------
 def _cached(path: Path, key: dict[str, Any], work: Callable[[], dict[str, Any]]
             ) -> dict[str, Any]:
@@ -237,69 +276,86 @@ def _cached(path: Path, key: dict[str, Any], work: Callable[[], dict[str, Any]]
     return result
 
 
-def _seed_task(seed: int, out: Path, parts: tuple[str, ...], quick: bool) -> dict[str, Any]:
+def _task(seed: int, out: Path, part: str, quick: bool) -> dict[str, Any]:
+    """Run (or read from the cache) one part of the protocol for one seed."""
     episode = QUICK_EPISODE_STEPS if quick else EPISODE_STEPS
     budget = QUICK_BUDGET if quick else UWL_BUDGET
     folder = out / f"seed-{seed}"
-    res: dict[str, Any] = {}
-    base = {"episode": episode, "quick": quick}
-    if "lqr" in parts:
-        for v in (3, 4):
-            res[f"lqr-{v}"] = _cached(folder / f"lqr-{v}.json", {**base, "variant": v},
-                                      partial(run_lqr, seed, v, episode))
-    if "greedy" in parts:
-        res["greedy"] = _cached(folder / "greedy.json", base,
-                                partial(run_greedy, seed, 3, episode,
-                                        2 if quick else GREEDY_EPISODES))
-    if "uwl" in parts:
-        for run in uwl_runs():
-            key = {**base, "budget": budget, "config": run.config.to_dict()}
-            res[run.name] = _cached(folder / f"{run.name}.json", key,
-                                    partial(run_uwl, run, seed, 3, budget, episode))
-    if "track" in parts:
-        run = uwl_runs()[2]
-        key = {**base, "budget": budget, "config": run.config.to_dict(), "variant": 4}
-        res["AR-track"] = _cached(folder / "AR-track.json", key,
-                                  partial(run_uwl, run, seed, 4, budget, episode))
-    if "sac" in parts:
-        sac_budget = QUICK_BUDGET if quick else SAC_BUDGET
-        key = {**base, "budget": sac_budget}
+    base: dict[str, Any] = {"episode": episode, "quick": quick}
+    if part in ("lqr-3", "lqr-4"):
+        v = int(part[-1])
+        return _cached(folder / f"{part}.json", {**base, "variant": v},
+                       partial(run_lqr, seed, v, episode))
+    if part == "greedy":
+        return _cached(folder / "greedy.json", base,
+                       partial(run_greedy, seed, 3, episode, 2 if quick else GREEDY_EPISODES))
+    if part == "sac":
         try:
             import stable_baselines3  # noqa: F401
         except ImportError:
-            res["sac"] = {"skipped": "stable-baselines3 is not installed"}
-        else:
-            res["sac"] = _cached(folder / "sac.json", key,
-                                 partial(run_sac, seed, 3, sac_budget, episode))
-    return res
+            return {"skipped": "stable-baselines3 is not installed"}
+        sac_budget = QUICK_BUDGET if quick else SAC_BUDGET
+        return _cached(folder / "sac.json", {**base, "budget": sac_budget},
+                       partial(run_sac, seed, 3, sac_budget, episode))
+    runs = {r.name: r for r in uwl_runs()}
+    variant = 4 if part == "AR-track" else 3
+    run = runs["AR" if part == "AR-track" else part]
+    key = {**base, "budget": budget, "config": run.config.to_dict(), "variant": variant,
+           "stop": STOP_RULE}
+    return _cached(folder / f"{part}.json", key,
+                   partial(run_uwl, run, seed, variant, budget, episode))
 
 
-PARTS = ("lqr", "greedy", "uwl", "track", "sac")
+PARTS = ("lqr", "greedy", "uwl", "faithful", "track", "sac")
+"""The protocol's parts, in the order they run."""
+
+
+def _part_runs(parts: tuple[str, ...], seeds: list[int]) -> list[tuple[str, list[int]]]:
+    names = [r.name for r in uwl_runs()]
+    plan: list[tuple[str, list[int]]] = []
+    for part in parts:
+        if part == "lqr":
+            plan += [("lqr-3", seeds), ("lqr-4", seeds)]
+        elif part == "greedy":
+            plan.append(("greedy", seeds))
+        elif part == "uwl":
+            plan += [(name, seeds) for name in names if name != "AR-faithful"]
+        elif part == "faithful":
+            plan.append(("AR-faithful", seeds[:FAITHFUL_SEEDS]))
+        elif part == "track":
+            plan.append(("AR-track", seeds[:TRACK_SEEDS]))
+        elif part == "sac":
+            plan.append(("sac", seeds[:SAC_SEEDS]))
+    return plan
 
 
 def run_parts(options: ReproduceOptions, parts: tuple[str, ...] = PARTS) -> dict[str, Any]:
-    """Run (or read from the cache) the protocol's parts and summarise them."""
+    """Run (or read from the cache) the protocol's parts and summarise them.
+
+    Each part runs over its seeds before the next begins, so that a stopped run has
+    whole parts; every result is cached, so running again continues it.
+    """
     unknown = sorted(set(parts) - set(PARTS))
     if unknown:
         raise UwlInputError(f"unknown parts {unknown}; expected some of {', '.join(PARTS)}")
-    seeds = options.seed_list
-    track_seeds = seeds[: max(1, len(seeds) // 2)]
+    per_seed: dict[int, dict[str, Any]] = {s: {} for s in options.seed_list}
+    for name, seeds in _part_runs(parts, options.seed_list):
+        task = partial(_task, out=options.out, part=name, quick=options.quick)
+        for seed, res in zip(seeds, map_seeds(task, seeds, options.jobs), strict=True):
+            per_seed[seed][name] = res
+    return summarise(per_seed, options.quick)
+
+
+def cached_summary(options: ReproduceOptions) -> dict[str, Any]:
+    """Summarise whatever the cache under ``options.out`` holds, running nothing."""
     per_seed: dict[int, dict[str, Any]] = {}
-    main = tuple(p for p in parts if p not in ("sac", "track"))
-    task = partial(_seed_task, out=options.out, parts=main, quick=options.quick)
-    for seed, res in zip(seeds, map_seeds(task, seeds, options.jobs), strict=True):
-        per_seed[seed] = res
-    if "track" in parts:
-        task = partial(_seed_task, out=options.out, parts=("track",), quick=options.quick)
-        for seed, res in zip(track_seeds, map_seeds(task, track_seeds, options.jobs),
-                             strict=True):
-            per_seed[seed].update(res)
-    if "sac" in parts:
-        sac_seeds = seeds[:SAC_SEEDS]
-        task = partial(_seed_task, out=options.out, parts=("sac",), quick=options.quick)
-        for seed, res in zip(sac_seeds, map_seeds(task, sac_seeds, options.jobs),
-                             strict=True):
-            per_seed[seed].update(res)
+    for seed in options.seed_list:
+        folder = options.out / f"seed-{seed}"
+        per_seed[seed] = {}
+        for path in sorted(folder.glob("*.json")) if folder.exists() else []:
+            data = json.loads(path.read_text())
+            if data.get("key", {}).get("quick") == options.quick:
+                per_seed[seed][path.stem] = data
     return summarise(per_seed, options.quick)
 
 
@@ -343,7 +399,8 @@ def summarise(per_seed: dict[int, dict[str, Any]], quick: bool) -> dict[str, Any
                         f"{EPISODE_STEPS if not quick else QUICK_EPISODE_STEPS} steps"
                         + (f", median {med:.0f} env steps" if med is not None else "")
                         + f"; longest episode median {c['longest']['median']:.0f}")
-    return {"episode_steps": QUICK_EPISODE_STEPS if quick else EPISODE_STEPS,
+    return {"quick": quick, "episode_steps": QUICK_EPISODE_STEPS if quick else EPISODE_STEPS,
+            "analysis": greedy_analysis(),
             "uwl_budget": QUICK_BUDGET if quick else UWL_BUDGET,
             "sac_budget": QUICK_BUDGET if quick else SAC_BUDGET,
             "labels": labels, "configs": configs, "headline": headline}
