@@ -61,6 +61,10 @@ class LearnerConfig:
     """Rules 8-6 and 8-7 also replace a target on an equal gain (``>=`` for ``>``), so on a
     quantised surface the newest of equally good moves is kept, not the first. Not in the
     thesis."""
+    momentum: float = 0.0
+    """μ of a heavy-ball step inside both threads (8.3.1 suggests momentum): each
+    pattern's weight change adds μ times the previous one. 0 (the thesis) adds none.
+    Pattern-by-pattern epochs only. Not in the thesis."""
     exploration: float = constants.EXPLORATION
     """Standard deviation, as a share of K, of a probe: a random move added to the output
     once no feedback has come for a while. 0 (the thesis) never probes. Not in the thesis."""
@@ -87,6 +91,11 @@ class LearnerConfig:
         if self.exploration_backoff < 1:
             raise UwlInputError(f"exploration_backoff must be >= 1, got "
                                 f"{self.exploration_backoff}")
+        if not 0 <= self.momentum < 1:
+            raise UwlInputError(f"momentum must be in [0, 1), got {self.momentum}")
+        if self.momentum > 0 and self.epoch != "pattern":
+            raise UwlInputError("momentum needs epoch='pattern', got epoch="
+                                f"{self.epoch!r}")
         for name in ("activation_alpha", "init_scale", "input_range"):
             if not getattr(self, name) > 0:
                 raise UwlInputError(f"{name} must be > 0, got {getattr(self, name)}")

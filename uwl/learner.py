@@ -60,6 +60,7 @@ class Learner:
         cfg = self.config
         self.networks = AxisNetworks(plant.n, plant.m, cfg.hidden, cfg.activation_alpha,
                                      cfg.init_scale, self._torch_gen)
+        self.networks.momentum = cfg.momentum
         pattern = cfg.epoch == "pattern"
         norm = cfg.normalised_step
         self.adaptive = AdaptiveThread(cfg.adaptive_limit, cfg.adaptive_beta, pattern, norm)
@@ -219,6 +220,8 @@ class Learner:
         arrays: dict[str, np.ndarray] = {
             f"net_{k}": v.numpy().copy() for k, v in self.networks.parameters().items()
         }
+        if self.config.momentum > 0:
+            arrays.update({f"vel_{k}": v.copy() for k, v in self.networks.velocity.items()})
         arrays.update({f"mem_{k}": v for k, v in self.memory.to_arrays().items()})
         arrays["window_states"] = np.array([x for _, x in self._window]).reshape(
             -1, self.plant.n)
@@ -249,6 +252,9 @@ class Learner:
         learner = cls(plant, LearnerConfig.from_dict(meta["config"]), seed=meta["seed"],
                       resolution=meta["resolution"])
         learner.networks.load({k: arrays[f"net_{k}"] for k in ("W1", "b1", "W2", "b2")})
+        for k, v in learner.networks.velocity.items():
+            if f"vel_{k}" in arrays:
+                v[...] = arrays[f"vel_{k}"]
         learner.memory.load_arrays({k[4:]: v for k, v in arrays.items() if k.startswith("mem_")})
         learner.step = int(meta["step"])
         learner.quiet = int(meta["quiet"])

@@ -45,7 +45,8 @@ def _batched_step(W1: torch.Tensor, b1: torch.Tensor, W2: torch.Tensor, b2: torc
 
 def _pattern_epoch(W1: torch.Tensor, b1: torch.Tensor, W2: torch.Tensor, b2: torch.Tensor,
                    U: torch.Tensor, T: torch.Tensor, w: torch.Tensor, lr: torch.Tensor,
-                   alpha: float, normalised: bool = False) -> None:
+                   alpha: float, normalised: bool = False, momentum: float = 0.0,
+                   velocity: tuple[np.ndarray, ...] | None = None) -> None:
     # Incremental backpropagation: the weights change after every pattern (5-3). The loop
     # runs on numpy views that share the tensors' memory: per pattern, numpy's call overhead
     # is a quarter of torch's, and the tensors are updated in place all the same.
@@ -71,10 +72,26 @@ def _pattern_epoch(W1: torch.Tensor, b1: torch.Tensor, W2: torch.Tensor, b2: tor
             step = np.minimum(rate * ws[i], 1.0) / (ws[i] * norm)
             step1 = step[:, None]
             step2 = step[:, None, None]
-        w2 += step1 * d2[:, None] * hidden
-        c2 += step * d2
-        w1 += step2 * d1[:, :, None] * u
-        c1 += step1 * d1
+        if velocity is None:
+            w2 += step1 * d2[:, None] * hidden
+            c2 += step * d2
+            w1 += step2 * d1[:, :, None] * u
+            c1 += step1 * d1
+        else:
+            # heavy-ball momentum (8.3.1): each change adds μ times the previous change
+            v1, u1, v2, u2 = velocity
+            v2 *= momentum
+            v2 += step1 * d2[:, None] * hidden
+            u2 *= momentum
+            u2 += step * d2
+            v1 *= momentum
+            v1 += step2 * d1[:, :, None] * u
+            u1 *= momentum
+            u1 += step1 * d1
+            w2 += v2
+            c2 += u2
+            w1 += v1
+            c1 += u1
 
 
 class AxisNetworks:
@@ -108,6 +125,10 @@ class AxisNetworks:
         self.b1 = draw(m, hidden)
         self.W2 = draw(m, hidden)
         self.b2 = draw(m)
+        self.momentum = 0.0
+        """μ of the heavy-ball step, pattern by pattern only; 0 (the thesis) for none."""
+        self.velocity = {k: np.zeros(v.shape) for k, v in self.parameters().items()}
+        """The last weight change of each parameter, which momentum carries on."""
 
     def parameters(self) -> dict[str, torch.Tensor]:
         """The weights by name (views, not copies)."""
@@ -146,7 +167,9 @@ class AxisNetworks:
         if U.shape[0] == 0:
             return
         if pattern_by_pattern:
+            v = self.velocity
+            velocity = ((v["W1"], v["b1"], v["W2"], v["b2"]) if self.momentum > 0 else None)
             _pattern_epoch(self.W1, self.b1, self.W2, self.b2, U, T, weights, rate, self.alpha,
-                           normalised)
+                           normalised, self.momentum, velocity)
         else:
             _batched_step(self.W1, self.b1, self.W2, self.b2, U, T, weights, rate, self.alpha)

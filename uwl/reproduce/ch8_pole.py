@@ -51,6 +51,10 @@ SAC_SEEDS = 3
 """SAC runs on the first seeds only: it costs about 30 times what uwl does per step."""
 FAITHFUL_SEEDS = 5
 """The thesis's faithful method runs on the first seeds only (compute)."""
+MOMENTUM = 0.5
+"""μ of the momentum variant (8.3.1), an untuned middle value."""
+MOMENTUM_SEEDS = 3
+"""The momentum variant runs on the first seeds only (compute)."""
 TRACK_SEEDS = 3
 """The 4-state variant runs on the first seeds only (compute)."""
 STOP_RULE = "until-full-or-hopeless"
@@ -91,6 +95,8 @@ def uwl_runs() -> list[UwlRun]:
         UwlRun("AR-no-8-7", "uwl A-R, rule 8-6 alone", replace(base, system="AR",
                                                                secondary_rule=False)),
         UwlRun("AR-faithful", "thesis as written, A-R, 8-6 + 8-7", faithful),
+        UwlRun("AR-momentum", f"uwl A-R, 8-6 + 8-7, momentum {MOMENTUM}",
+               replace(base, system="AR", momentum=MOMENTUM)),
     ]
 
 
@@ -306,7 +312,7 @@ def _task(seed: int, out: Path, part: str, quick: bool) -> dict[str, Any]:
                    partial(run_uwl, run, seed, variant, budget, episode))
 
 
-PARTS = ("lqr", "greedy", "uwl", "faithful", "track", "sac")
+PARTS = ("lqr", "greedy", "uwl", "faithful", "momentum", "track", "sac")
 """The protocol's parts, in the order they run."""
 
 
@@ -319,9 +325,12 @@ def _part_runs(parts: tuple[str, ...], seeds: list[int]) -> list[tuple[str, list
         elif part == "greedy":
             plan.append(("greedy", seeds))
         elif part == "uwl":
-            plan += [(name, seeds) for name in names if name != "AR-faithful"]
+            plan += [(name, seeds) for name in names
+                     if name not in ("AR-faithful", "AR-momentum")]
         elif part == "faithful":
             plan.append(("AR-faithful", seeds[:FAITHFUL_SEEDS]))
+        elif part == "momentum":
+            plan.append(("AR-momentum", seeds[:MOMENTUM_SEEDS]))
         elif part == "track":
             plan.append(("AR-track", seeds[:TRACK_SEEDS]))
         elif part == "sac":

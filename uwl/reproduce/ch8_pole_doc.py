@@ -24,10 +24,10 @@ from uwl.checkpoint import atomic_write_bytes
 from uwl.reproduce import ReproduceOptions
 
 DPI = 100
-UWL_ORDER = ("A", "A-no-8-7", "AR", "AR-no-8-7", "AR-faithful", "AR-track")
+UWL_ORDER = ("A", "A-no-8-7", "AR", "AR-no-8-7", "AR-faithful", "AR-momentum", "AR-track")
 COLOURS = {"A": "tab:blue", "A-no-8-7": "tab:cyan", "AR": "tab:red", "AR-no-8-7": "tab:orange",
-           "AR-faithful": "tab:purple", "AR-track": "tab:brown", "sac": "tab:green",
-           "greedy": "tab:gray"}
+           "AR-faithful": "tab:purple", "AR-momentum": "tab:pink", "AR-track": "tab:brown",
+           "sac": "tab:green", "greedy": "tab:gray"}
 
 
 def _fmt(value: float | None, digits: int = 0) -> str:
