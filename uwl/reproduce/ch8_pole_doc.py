@@ -55,29 +55,46 @@ def _save(fig: Figure, path: Path) -> Path:
     return path
 
 
-def plot_curves(summary: dict[str, Any], path: Path) -> Path:
-    """Steps balanced per episode against environment steps, one line per seed."""
+def _rolling_median(values: np.ndarray, window: int) -> np.ndarray:
+    return np.array([np.median(values[max(0, i - window + 1): i + 1])
+                     for i in range(values.size)])
+
+
+def plot_curves(summary: dict[str, Any], path: Path, window: int = 25) -> Path:
+    """Steps balanced per episode against environment steps: one panel per controller,
+    each seed a thin line with its running median over ``window`` episodes."""
     configs = summary["configs"]
     names = [n for n in (*UWL_ORDER, "sac") if n in configs]
-    fig = Figure(figsize=(9.0, 4.6))
-    ax = fig.add_subplot(1, 1, 1)
+    cols = 4
+    rows = max(1, -(-len(names) // cols))
+    fig = Figure(figsize=(12.0, 3.0 * rows))
     full = summary["episode_steps"]
-    for name in names:
-        for i, rec in enumerate(configs[name]["runs"].values()):
+    xmax = max([summary["uwl_budget"]] + [float(r["steps"]) for n in names
+                                           for r in configs[n]["runs"].values()])
+    for k, name in enumerate(names):
+        ax = fig.add_subplot(rows, cols, k + 1)
+        colour = COLOURS.get(name, "k")
+        for rec in configs[name]["runs"].values():
             lengths = np.asarray(rec["episode_steps"], dtype=float)
             if lengths.size == 0:
                 continue
             ends = np.cumsum(lengths)
-            ax.plot(ends, lengths, color=COLOURS.get(name, "k"), lw=0.7, alpha=0.55,
-                    label=summary["labels"][name] if i == 0 else None)
-    ax.axhline(full, color="k", ls="--", lw=0.8)
-    ax.axvline(summary["uwl_budget"], color="k", ls=":", lw=0.8)
-    ax.text(summary["uwl_budget"], full * 0.6, " target: by this step", fontsize=8)
-    ax.set_yscale("log")
-    ax.set_xlabel("environment steps (end of each episode)")
-    ax.set_ylabel("steps balanced in the episode")
-    ax.set_title("Steps balanced per episode, learning online from the first step")
-    ax.legend(fontsize=7, loc="upper left", ncol=2)
+            ax.plot(ends, lengths, color=colour, lw=0.4, alpha=0.35)
+            ax.plot(ends, _rolling_median(lengths, window), color=colour, lw=1.2)
+        ax.axhline(full, color="k", ls="--", lw=0.8)
+        ax.axvline(summary["uwl_budget"], color="k", ls=":", lw=0.8)
+        ax.set_yscale("log")
+        ax.set_ylim(5, full * 1.5)
+        ax.set_xlim(0, xmax)
+        ax.set_title(f"{summary['labels'][name]} ({len(configs[name]['seeds'])} seeds)",
+                     fontsize=8)
+        if k % cols == 0:
+            ax.set_ylabel("steps balanced")
+        if k >= len(names) - cols:
+            ax.set_xlabel("environment steps")
+        ax.tick_params(labelsize=7)
+    fig.suptitle(f"Steps balanced per episode (thin: each episode; thick: running median of "
+                 f"{window}); dashed: a full episode; dotted: uwl's budget", fontsize=9)
     fig.tight_layout()
     return _save(fig, path)
 
