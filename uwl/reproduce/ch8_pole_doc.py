@@ -162,13 +162,7 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         POSITION_WEIGHT,
         TIME_STEP,
     )
-    from uwl.reproduce.ch8_pole import (
-        FAITHFUL_SEEDS,
-        GREEDY_EPISODES,
-        LQR_R,
-        SAC_SEEDS,
-        TRACK_SEEDS,
-    )
+    from uwl.reproduce.ch8_pole import GREEDY_EPISODES, LQR_R, MOMENTUM
 
     configs: dict[str, Any] = summary["configs"]
     labels: dict[str, str] = summary["labels"]
@@ -340,18 +334,25 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         f"0.25, 1.25) (the quadratic form of 8-10; 0.25 on x_c for the track), "
         f"R = {LQR_R} N⁻², clipped to the force limit; one episode from each seed's first "
         f"start.")
+    def count(name: str) -> int:
+        return len(configs[name]["seeds"]) if name in configs else 0
+
     add("- **uwl**: the library's default configuration (normalised steps and probes, "
         "`docs/choices.md`) for System A and A-R, with rule 8-7 through (8-9) and with "
-        f"rule 8-6 alone; the thesis's faithful method on the first {FAITHFUL_SEEDS} "
-        f"seeds; the 4-state variant with A-R on the first {TRACK_SEEDS} seeds. The "
-        "weights carry over from episode to episode; nothing is reset or pre-trained.")
+        f"rule 8-6 alone, on {count('AR')} seeds; the thesis's faithful method on "
+        f"{count('AR-faithful')}; A-R with momentum {MOMENTUM} inside both threads on "
+        f"{count('AR-momentum')}; the 4-state variant with A-R on {count('AR-track')} (the "
+        "extra variants on fewer seeds for compute). The weights carry over from episode "
+        "to episode; nothing is reset or pre-trained.")
     add(f"- **SAC**: stable-baselines3 defaults on `uwl/CartPoleForce-v0`, same starts, "
-        f"falls and episode length, on the first {SAC_SEEDS} seeds (it costs about 30 "
-        f"times uwl's compute per step on a CPU), stopped at its first full episode.")
+        f"falls and episode length, on {count('sac')} seeds (it costs about 30 times "
+        f"uwl's compute per step on a CPU), stopped at its first full episode.")
     add("- **Tried**: uwl's default (normalised per-pattern steps, probes) against the "
-        "thesis's plain backpropagation steps; rule 8-7 on and off; System A and A-R; the "
-        "one-step greedy controller with the exact model, as the ceiling of what the rules "
-        "can teach, and its linearisation.")
+        "thesis's plain backpropagation steps; rule 8-7 on and off; System A and A-R; "
+        f"heavy-ball momentum (μ = {MOMENTUM}, untuned) inside both threads, as 8.3.1 "
+        "suggests (`LearnerConfig(momentum=...)`, off by default); the one-step greedy "
+        "controller with the exact model, as the ceiling of what the rules can teach, and "
+        "its linearisation.")
     add("")
     add("Regenerate with `uwl reproduce ch8-pole --seeds 10 --out runs/ch8-pole`, then "
         "`python -m uwl.reproduce.ch8_pole_doc --out runs/ch8-pole --seeds 10 "
