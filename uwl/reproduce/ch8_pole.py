@@ -47,7 +47,7 @@ UWL_BUDGET = 20_000
 """Environment steps a uwl run may take: the target is a full episode within them."""
 SAC_BUDGET = 30_000
 """Environment steps a SAC run may take (about 10 minutes of one free CPU core)."""
-SAC_SEEDS = 2
+SAC_SEEDS = 3
 """SAC runs on the first seeds only: it costs about 30 times what uwl does per step."""
 FAITHFUL_SEEDS = 3
 """The thesis's faithful method runs on the first seeds only (compute)."""
