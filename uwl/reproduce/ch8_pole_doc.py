@@ -43,6 +43,17 @@ def _spread(stats: dict[str, Any], digits: int = 0) -> str:
             f"{_fmt(stats['max'], digits)}]")
 
 
+def _per_step(config: dict[str, Any] | None) -> float | None:
+    if not config:
+        return None
+    runs = config["runs"].values()
+    return float(np.median([r["wall_s"] / max(r["steps"], 1) for r in runs]))
+
+
+def _seeds(n: int) -> str:
+    return f"{n} seed" if n == 1 else f"{n} seeds"
+
+
 def _sci(value: float | None) -> str:
     return "—" if value is None else f"{value:.3g}"
 
@@ -264,20 +275,42 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         med = sac["steps_to_balance"]["median"]
         add(f"SAC (stable-baselines3 {summary.get('sb3_version', '')} defaults, rewarded by "
             f"the level r(x) of (8-10) each step, its best form here) ran on "
-            f"{len(sac['seeds'])} seeds with a budget of {summary['sac_budget']:,} steps; "
+            f"{_seeds(len(sac['seeds']))} with a budget of {summary['sac_budget']:,} steps; "
             + (f"it balanced on {sac['balanced']}, after a median {med:,.0f} environment "
                f"steps. " if med is not None else "it did not balance within the budget. ")
-            + f"Its compute per step: {_fmt(sac.get('s_per_step_median'), 4)} s.")
+            + f"Its compute per step: {_fmt(sac.get('s_per_step_median'), 4)} s, against "
+            + f"uwl A-R's {_fmt(_per_step(configs.get('AR')), 4)} s, on the same shared CPU.")
         add("")
-        uwl_steps = [configs[n]["steps_to_balance"]["median"] for n in main
-                     if configs[n]["steps_to_balance"]["median"] is not None]
-        if med is not None and uwl_steps:
-            add(f"Ratio, SAC's steps to balance over uwl's best: {med / min(uwl_steps):.2f}.")
+        sac_falls = sac["falls_before"]["median"]
+        if med is not None:
+            add("uwl against SAC, as ratios of medians (the target asks for SAC's steps "
+                "over uwl's to be at least 5). Where uwl never balanced, its steps to "
+                f"balance exceed the {budget:,}-step budget and its falls before balancing "
+                "are at least those it had, so the ratios are bounds:")
+            add("")
+            add("| uwl | steps to balance, SAC / uwl | falls before balancing, uwl / SAC |")
+            add("|---|---|---|")
+            for name in (*UWL_ORDER,):
+                if name not in configs or name == "AR-track":
+                    continue
+                c = configs[name]
+                falls = c["falls_before"]["median"]
+                fr = falls / sac_falls if falls is not None and sac_falls else None
+                if c["balanced"] == len(c["seeds"]):
+                    steps = c["steps_to_balance"]["median"]
+                    sr = f"{med / steps:.2f}"
+                    fcell = _fmt(fr, 2) if fr is not None else "—"
+                elif c["balanced"] == 0:
+                    sr = f"< {med / budget:.2f}"
+                    fcell = f"> {fr:.1f}" if fr is not None else "—"
+                else:
+                    sr = (f"{c['balanced']}/{len(c['seeds'])} balanced; "
+                          f"{med / c['steps_to_balance']['median']:.2f} on those")
+                    fcell = _fmt(fr, 2) if fr is not None else "—"
+                add(f"| {labels[name]} | {sr} | {fcell} |")
         else:
-            add("Ratio of steps to balance, SAC over uwl: undefined, since "
-                + ("neither balanced." if med is None and not uwl_steps else
-                   "uwl did not balance." if not uwl_steps else "SAC did not balance.")
-                + " Falls before the first full episode, side by side, are in the table.")
+            add("Ratios of steps to balance, SAC over uwl: undefined, since SAC did not "
+                "balance within its budget. Falls, side by side, are in the table.")
         add("")
     if "curves" in figures:
         add(f"![Steps balanced per episode]({figures['curves']})")
@@ -306,8 +339,13 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
             f"{_fmt(float(np.median(pats)))} | {_fmt(float(np.median(u86)))} | "
             f"{_fmt(float(np.median(u87)))} |")
     add("")
-    add("Medians over seeds. Neither variant balances, so on this plant the question turns "
-        "on the targets rather than on their number: see the answer above.")
+    compared = [n for n in ("A", "A-no-8-7", "AR", "AR-no-8-7") if n in configs]
+    if compared and not any(configs[n]["balanced"] for n in compared):
+        add("Medians over seeds. Neither variant balances, so on this plant the question "
+            "turns on what the targets are rather than on how many there are: see the "
+            "answer above.")
+    else:
+        add("Medians over seeds.")
     add("")
     # -- choices
     add("## What was run, and the choices where the thesis and the issue are silent")
@@ -339,13 +377,14 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
 
     add("- **uwl**: the library's default configuration (normalised steps and probes, "
         "`docs/choices.md`) for System A and A-R, with rule 8-7 through (8-9) and with "
-        f"rule 8-6 alone, on {count('AR')} seeds; the thesis's faithful method on "
-        f"{count('AR-faithful')}; A-R with momentum {MOMENTUM} inside both threads on "
-        f"{count('AR-momentum')}; the 4-state variant with A-R on {count('AR-track')} (the "
+        f"rule 8-6 alone, on {_seeds(count('AR'))}; the thesis's faithful method on "
+        f"{_seeds(count('AR-faithful'))}; A-R with momentum {MOMENTUM} inside both threads "
+        f"on {_seeds(count('AR-momentum'))}; the 4-state variant with A-R on "
+        f"{_seeds(count('AR-track'))} (the "
         "extra variants on fewer seeds for compute). The weights carry over from episode "
         "to episode; nothing is reset or pre-trained.")
     add(f"- **SAC**: stable-baselines3 defaults on `uwl/CartPoleForce-v0`, same starts, "
-        f"falls and episode length, on {count('sac')} seeds (it costs about 30 times "
+        f"falls and episode length, on {_seeds(count('sac'))} (it costs about 30 times "
         f"uwl's compute per step on a CPU), stopped at its first full episode.")
     add("- **Tried**: uwl's default (normalised per-pattern steps, probes) against the "
         "thesis's plain backpropagation steps; rule 8-7 on and off; System A and A-R; "
