@@ -97,3 +97,12 @@ def test_bad_input() -> None:
         CasadiPlant(x, u, xdot, 0.05, [-1.0] * 3, [1.0] * 3, [2.0])
     with pytest.raises(UwlInputError, match="dt must be a positive time step"):
         CasadiPlant(x, u, xdot, 0.0, *box)
+
+
+def test_mx_symbols_work_too() -> None:
+    x = ca.MX.sym("x", 2)
+    u = ca.MX.sym("u", 1)
+    xdot = ca.vertcat(x[1], -9.8 * ca.sin(x[0]) + u[0] + 0.3 * u[0] ** 3)
+    plant = CasadiPlant(x, u, xdot, 0.05, [-3.0, -8.0], [3.0, 8.0], [2.0])
+    assert not plant.affine
+    assert check_plant(plant, tolerance=1e-8).ok
