@@ -49,7 +49,7 @@ SAC_BUDGET = 30_000
 """Environment steps a SAC run may take (about 10 minutes of one free CPU core)."""
 SAC_SEEDS = 3
 """SAC runs on the first seeds only: it costs about 30 times what uwl does per step."""
-FAITHFUL_SEEDS = 3
+FAITHFUL_SEEDS = 5
 """The thesis's faithful method runs on the first seeds only (compute)."""
 MOMENTUM = 0.5
 """μ of the momentum variant (8.3.1), an untuned middle value."""
