@@ -48,7 +48,7 @@ UWL_BUDGET = 20_000
 SAC_BUDGET = 30_000
 """Environment steps a SAC run may take (about 10 minutes of one free CPU core)."""
 SAC_SEEDS = 3
-"""SAC runs on the first seeds only: it costs about 30 times what uwl does per step."""
+"""SAC runs on the first seeds only: it costs several times what uwl does per step."""
 FAITHFUL_SEEDS = 5
 """The thesis's faithful method runs on the first seeds only (compute)."""
 MOMENTUM = 0.5
@@ -220,6 +220,31 @@ def run_greedy(seed: int, variant: int = 3, episode_steps: int = EPISODE_STEPS,
     return _record(lengths, regret, steps, episode_steps, time.perf_counter() - start)
 
 
+def run_zero(seed: int, variant: int = 3, episode_steps: int = EPISODE_STEPS,
+             episodes: int = GREEDY_EPISODES) -> dict[str, Any]:
+    """No force at all, from the same starts as the greedy reference: how long the pole
+    stands by itself, the level a learner has to beat to have learnt anything."""
+    from plants.cart_pole import CartPole
+
+    plant = CartPole(variant)  # type: ignore[arg-type]
+    rng = _starts(seed, variant)
+    lengths: list[int] = []
+    regret, steps = 0.0, 0
+    start = time.perf_counter()
+    for _ in range(episodes):
+        x = plant.sample_start(rng)
+        n = 0
+        while n < episode_steps:
+            x, _ = plant.step(x, [0.0])
+            n += 1
+            regret += 1.0 - plant.reward(x)
+            if plant.failed(x):
+                break
+        lengths.append(n)
+        steps += n
+    return _record(lengths, regret, steps, episode_steps, time.perf_counter() - start)
+
+
 def run_sac(seed: int, variant: int = 3, budget: int = SAC_BUDGET,
             episode_steps: int = EPISODE_STEPS) -> dict[str, Any]:
     """SAC (stable-baselines3 defaults) on ``uwl/CartPoleForce-v0``, rewarded by the level
@@ -295,6 +320,9 @@ def _task(seed: int, out: Path, part: str, quick: bool) -> dict[str, Any]:
     if part == "greedy":
         return _cached(folder / "greedy.json", base,
                        partial(run_greedy, seed, 3, episode, 2 if quick else GREEDY_EPISODES))
+    if part == "zero":
+        return _cached(folder / "zero.json", base,
+                       partial(run_zero, seed, 3, episode, 2 if quick else GREEDY_EPISODES))
     if part == "sac":
         try:
             import stable_baselines3  # noqa: F401
@@ -323,7 +351,7 @@ def _part_runs(parts: tuple[str, ...], seeds: list[int]) -> list[tuple[str, list
         if part == "lqr":
             plan += [("lqr-3", seeds), ("lqr-4", seeds)]
         elif part == "greedy":
-            plan.append(("greedy", seeds))
+            plan += [("greedy", seeds), ("zero", seeds)]
         elif part == "uwl":
             plan += [(name, seeds) for name in names
                      if name not in ("AR-faithful", "AR-momentum")]
@@ -378,7 +406,8 @@ def _stats(values: list[float]) -> dict[str, float | int | None]:
 def summarise(per_seed: dict[int, dict[str, Any]], quick: bool) -> dict[str, Any]:
     """Per configuration: how many seeds balanced, falls and steps to the first full
     episode, regret per step; the per-seed records with their curves."""
-    names = [r.name for r in uwl_runs()] + ["AR-track", "sac", "greedy", "lqr-3", "lqr-4"]
+    names = [r.name for r in uwl_runs()] + ["AR-track", "sac", "greedy", "zero", "lqr-3",
+                                            "lqr-4"]
     configs: dict[str, Any] = {}
     for name in names:
         recs = [(s, r[name]) for s, r in per_seed.items()
@@ -400,6 +429,7 @@ def summarise(per_seed: dict[int, dict[str, Any]], quick: bool) -> dict[str, Any
     labels = {r.name: r.label for r in uwl_runs()}
     labels.update({"AR-track": "uwl A-R, 8-6 + 8-7, 4 states on a track",
                    "sac": "SAC (stable-baselines3)", "greedy": "one-step greedy, exact model",
+                   "zero": "no force at all",
                    "lqr-3": "LQR, 3 states", "lqr-4": "LQR, 4 states on a track"})
     headline = []
     for name, c in configs.items():

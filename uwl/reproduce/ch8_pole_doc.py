@@ -23,7 +23,7 @@ from matplotlib.figure import Figure
 from uwl.checkpoint import atomic_write_bytes
 from uwl.reproduce import ReproduceOptions
 
-DPI = 100
+DPI = 80
 UWL_ORDER = ("A", "A-no-8-7", "AR", "AR-no-8-7", "AR-faithful", "AR-momentum", "AR-track")
 COLOURS = {"A": "tab:blue", "A-no-8-7": "tab:cyan", "AR": "tab:red", "AR-no-8-7": "tab:orange",
            "AR-faithful": "tab:purple", "AR-momentum": "tab:pink", "AR-track": "tab:brown",
@@ -41,6 +41,15 @@ def _spread(stats: dict[str, Any], digits: int = 0) -> str:
         return "—"
     return (f"{_fmt(stats['median'], digits)} [{_fmt(stats['min'], digits)}, "
             f"{_fmt(stats['max'], digits)}]")
+
+
+def _sac_bound(sac: dict[str, Any] | None, budget: int) -> str:
+    if not sac or sac["steps_to_balance"]["median"] is None:
+        return " SAC did not balance either, so no ratio of the two exists."
+    med = sac["steps_to_balance"]["median"]
+    return (f" SAC balanced on {sac['balanced']} of {_seeds(len(sac['seeds']))} after a "
+            f"median {med:,.0f} environment steps, so SAC's steps over uwl's are below "
+            f"{med / budget:.2f}, against the target of at least 5.")
 
 
 def _per_step(config: dict[str, Any] | None) -> float | None:
@@ -74,6 +83,8 @@ def _rolling_median(values: np.ndarray, window: int) -> np.ndarray:
 def plot_curves(summary: dict[str, Any], path: Path, window: int = 25) -> Path:
     """Steps balanced per episode against environment steps: one panel per controller,
     each seed a thin line with its running median over ``window`` episodes."""
+    from uwl.reproduce.ch8_pole import CURVE_EPISODES
+
     configs = summary["configs"]
     names = [n for n in (*UWL_ORDER, "sac") if n in configs]
     cols = 4
@@ -104,8 +115,9 @@ def plot_curves(summary: dict[str, Any], path: Path, window: int = 25) -> Path:
         if k >= len(names) - cols:
             ax.set_xlabel("environment steps")
         ax.tick_params(labelsize=7)
-    fig.suptitle(f"Steps balanced per episode (thin: each episode; thick: running median of "
-                 f"{window}); dashed: a full episode; dotted: uwl's budget", fontsize=9)
+    fig.suptitle(f"Steps balanced per episode, the first {CURVE_EPISODES} of each run (thin: "
+                 f"each episode; thick: running median of {window}); dashed: a full episode; "
+                 f"dotted: uwl's budget", fontsize=9)
     fig.tight_layout()
     return _save(fig, path)
 
@@ -201,7 +213,7 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         "first step with no pre-training, against LQR (the model-based limit) and SAC.")
     add("")
     # -- verdict
-    main = [n for n in ("A", "A-no-8-7", "AR", "AR-no-8-7") if n in configs]
+    main: list[str] = [n for n in ("A", "A-no-8-7", "AR", "AR-no-8-7") if n in configs]
     met = [n for n in main if configs[n]["balanced"]]
     total_runs = sum(len(configs[n]["seeds"]) for n in main)
     total_bal = sum(configs[n]["balanced"] for n in main)
@@ -212,13 +224,36 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         add(f"**The target is not met.** No uwl configuration balanced the pole for {full:,} "
             f"steps within {budget:,} environment steps: {total_bal} of {total_runs} runs "
             f"(seeds {seeds[0]}-{seeds[-1]}, {len(main)} configurations) did; the longest "
-            f"episode any of them managed was {longest:,.0f} steps. The ratio to SAC is "
-            f"therefore undefined.")
+            f"episode any of them managed was {longest:,.0f} steps."
+            + _sac_bound(configs.get("sac"), budget))
     elif main:
         add(f"{total_bal} of {total_runs} uwl runs balanced {full:,} steps within "
             f"{budget:,} environment steps (configurations that did: "
             f"{', '.join(labels[n] for n in met)}).")
     add("")
+    zero = configs.get("zero")
+    if zero and main:
+        def mean_episode(name: str) -> float:
+            runs = configs[name]["runs"].values()
+            return float(np.median([r["steps"] / max(r["episodes"], 1) for r in runs]))
+
+        parts = ", ".join(f"{labels[n]} {mean_episode(n):.0f}" for n in main)
+        def against_nothing(names: list[str]) -> str:
+            ratio = float(np.median([mean_episode(n) for n in names])) / mean_episode("zero")
+            if ratio > 1.1:
+                return f"longer than doing nothing ({ratio:.2f} times)"
+            if ratio < 0.9:
+                return f"shorter than doing nothing ({ratio:.2f} times)"
+            return f"about as long as doing nothing ({ratio:.2f} times)"
+
+        with_h = [n for n in main if "no-8-7" not in n]
+        without = [n for n in main if "no-8-7" in n]
+        verdicts = ([f"with rule 8-7 the learner holds the pole up {against_nothing(with_h)}"]
+                    if with_h else [])
+        verdicts += ([f"with rule 8-6 alone, {against_nothing(without)}"] if without else [])
+        add(f"For scale, the mean episode in steps (median over seeds): no force at all "
+            f"{mean_episode('zero'):.0f}; {parts}. So " + "; ".join(verdicts) + ".")
+        add("")
     greedy = configs.get("greedy")
     if greedy:
         verdict = (f"and never {full:,}" if not greedy["balanced"] else
@@ -265,7 +300,7 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
     add("| controller | seeds | balanced | falls before the first full episode (or in all) | "
         "env steps to it | longest episode | regret per step | regret / LQR's |")
     add("|---|---|---|---|---|---|---|---|")
-    for name in (*UWL_ORDER, "sac", "greedy", "lqr-3", "lqr-4"):
+    for name in (*UWL_ORDER, "sac", "greedy", "zero", "lqr-3", "lqr-4"):
         if name in configs:
             floor = lqr4_regret if name in ("AR-track", "lqr-4") else lqr_regret
             add(_row(name, configs[name], labels, floor))
@@ -340,12 +375,28 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
             f"{_fmt(float(np.median(u87)))} |")
     add("")
     compared = [n for n in ("A", "A-no-8-7", "AR", "AR-no-8-7") if n in configs]
-    if compared and not any(configs[n]["balanced"] for n in compared):
-        add("Medians over seeds. Neither variant balances, so on this plant the question "
-            "turns on what the targets are rather than on how many there are: see the "
-            "answer above.")
-    else:
-        add("Medians over seeds.")
+    add("Medians over seeds.")
+    pairs = [(n, n + "-no-8-7") for n in ("A", "AR") if n in configs
+             and n + "-no-8-7" in configs]
+    if pairs:
+        def med(name: str, key: str) -> float:
+            runs = configs[name]["runs"].values()
+            if key == "mean":
+                return float(np.median([r["steps"] / max(r["episodes"], 1) for r in runs]))
+            if key == "8-7":
+                return float(np.median([r.get("updates", {}).get("8-7", 0) for r in runs]))
+            return float(np.median([r.get(key, 0) for r in runs]))
+
+        rule_h, rule_alone = pairs[0]
+        add("")
+        add(f"Rule 8-6 alone collects little: a median {med(rule_alone, 'patterns'):.0f} "
+            f"patterns against {med(rule_h, 'patterns'):.0f} with rule 8-7, which writes "
+            f"{med(rule_h, '8-7'):.0f} targets of its own, and its learner's mean episode is "
+            f"{med(rule_alone, 'mean'):.0f} steps against {med(rule_h, 'mean'):.0f}. On this plant "
+            "rule 8-6 alone does not give enough data; with rule 8-7 there is more data, but "
+            + ("it still does not balance: the limit is what the targets are (the answer "
+               "above), not how many." if not any(configs[n]["balanced"] for n in compared)
+               else "see the table for how far it gets."))
     add("")
     # -- choices
     add("## What was run, and the choices where the thesis and the issue are silent")
@@ -384,8 +435,9 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         "extra variants on fewer seeds for compute). The weights carry over from episode "
         "to episode; nothing is reset or pre-trained.")
     add(f"- **SAC**: stable-baselines3 defaults on `uwl/CartPoleForce-v0`, same starts, "
-        f"falls and episode length, on {_seeds(count('sac'))} (it costs about 30 times "
-        f"uwl's compute per step on a CPU), stopped at its first full episode.")
+        f"falls and episode length, on {_seeds(count('sac'))} (for compute: it costs "
+        f"several times uwl's per step, measured above), stopped at its first full "
+        f"episode; the step budget was {summary['sac_budget']:,}.")
     add("- **Tried**: uwl's default (normalised per-pattern steps, probes) against the "
         "thesis's plain backpropagation steps; rule 8-7 on and off; System A and A-R; "
         f"heavy-ball momentum (μ = {MOMENTUM}, untuned) inside both threads, as 8.3.1 "
