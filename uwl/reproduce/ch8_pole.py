@@ -193,7 +193,7 @@ def run_greedy(seed: int, variant: int = 3, episode_steps: int = EPISODE_STEPS,
     :data:`GREEDY_FORCES` over ``[-K, K]``, whose next state has the best reward (8-10).
 
     Rule 8-6 keeps, per memory cell, the move with the best ΔR seen there, so this is the
-    controller those targets approach as the memory fills: the best the rules can teach.
+    controller those targets approach as the memory fills.
     """
     from plants.cart_pole import CartPole
 

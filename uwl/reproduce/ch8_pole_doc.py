@@ -259,9 +259,9 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         verdict = (f"and never {full:,}" if not greedy["balanced"] else
                    f"and {full:,} on {greedy['balanced']} of {len(greedy['seeds'])} seeds")
         add(f"Why, measured: rules 8-6 and 8-7 keep, per memory cell, the move with the best "
-            f"one-step reward change ΔR seen there, so the most their targets can teach is "
-            f"the controller that picks, each step, the force whose next state has the best "
-            f"reward (8-10). That controller, given the exact model and up to "
+            f"one-step reward change ΔR seen there, so as the memory fills their targets "
+            f"approach the controller that picks, each step, the force whose next state has "
+            f"the best reward (8-10). That controller, given the exact model and up to "
             f"{GREEDY_EPISODES} episodes per seed, balanced for a median of "
             f"{_fmt(greedy['longest']['median'])} steps in its longest episode "
             f"(range {_fmt(greedy['longest']['min'])}-{_fmt(greedy['longest']['max'])} over "
@@ -442,8 +442,8 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         "thesis's plain backpropagation steps; rule 8-7 on and off; System A and A-R; "
         f"heavy-ball momentum (μ = {MOMENTUM}, untuned) inside both threads, as 8.3.1 "
         "suggests (`LearnerConfig(momentum=...)`, off by default); the one-step greedy "
-        "controller with the exact model, as the ceiling of what the rules can teach, and "
-        "its linearisation.")
+        "controller with the exact model, which the rules' targets approach, and its "
+        "linearisation.")
     add("")
     add("Regenerate with `uwl reproduce ch8-pole --seeds 10 --out runs/ch8-pole`, then "
         "`python -m uwl.reproduce.ch8_pole_doc --out runs/ch8-pole --seeds 10 "
