@@ -295,14 +295,22 @@ def plot_output_surface(learner: Learner, path: str | Path, grid: int = 20,
     fig = _new_figure(7.2, 6.2)
     ax = fig.subplots()
     lines = levels[1:-1] if len(levels) > 2 else levels
-    contours = ax.contour(X, Y, R, levels=lines, cmap="viridis", linewidths=0.9, alpha=0.8)
-    if steps is not None and len(steps) > 1:
+    single = len(lines) == 1  # a colour bar of a single line cannot be drawn: name it instead
+    if single:
+        contours = ax.contour(X, Y, R, levels=lines, colors="tab:green", linewidths=0.9,
+                              alpha=0.8)
+    else:
+        contours = ax.contour(X, Y, R, levels=lines, cmap="viridis", linewidths=0.9, alpha=0.8)
+    handles: list[Line2D | Patch] = []
+    if single:
+        handles.append(Line2D([], [], color="tab:green", linewidth=0.9,
+                              label=f"reward {float(lines[0]):.2f} contour"))
+    elif steps is not None and len(steps) > 1:
         bar = fig.colorbar(contours, ax=ax, shrink=0.85, label="inside the line: reward ≥")
         bar.set_ticks(list(lines))
         bar.set_ticklabels([f"{v:.2f}" for v in steps[1:]])
     else:
         fig.colorbar(contours, ax=ax, shrink=0.85, label="reward contour")
-    handles: list[Line2D | Patch] = []
     if plant.m == 2:
         # The longest arrow, output or target, is 0.9 of the lattice spacing.
         size = max(_longest(outputs / limit), _longest(targets / limit))

@@ -1,0 +1,450 @@
+"""Write ``docs/reproduction.md`` from the Chapter 5 and 6 protocols' summaries.
+
+Usage::
+
+    python -m uwl.reproduce.report_doc --run --seeds 20 --jobs 2   # run, then write
+    python -m uwl.reproduce.report_doc                             # write from the runs
+
+``--run`` runs the five protocols in order (``ch6-single-walk`` after ``ch6-corridor-a``,
+whose state after walk 40 it starts from) into ``RUNS/NAME`` and times them. The page, its
+figures (shrunk copies of the protocols' own) and a compact ``reproduction-summary.json``
+are then written from the ``summary.json`` files alone: every number on the page comes from
+a run, none is typed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import shutil
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from uwl.checkpoint import atomic_write_bytes
+from uwl.reproduce import ReproduceOptions, reproduce
+
+ORDER = ("ch5-one-peak", "ch6-corridor-a", "ch6-single-walk", "ch6-corridor-ar", "ch6-clicks")
+"""The protocols, in the order they run."""
+DOC_FIGURES = {
+    "ch5-one-peak": ("fig5-2-walks.png", "fig5-4-integrated-output.png",
+                     "success-by-walk.png"),
+    "ch6-corridor-a": ("fig6-2-walks-a.png", "fig6-4-integrated-output-a.png",
+                       "success-by-walk-a.png"),
+    "ch6-single-walk": ("fig6-13-comparison.png",),
+    "ch6-corridor-ar": ("fig6-14-walks-ar.png", "fig6-17-integrated-output-ar.png",
+                        "success-by-walk-ar.png"),
+    "ch6-clicks": ("fig6-19-walks-target.png", "fig6-20-walks-around.png",
+                   "fig6-21-walks-difficult.png"),
+}
+"""The figures each section shows (the protocols draw more, under ``RUNS/NAME/figures``)."""
+FIGURE_WIDTH = 560
+"""Pixels across a figure copied into the docs."""
+TITLES = {
+    "ch5-one-peak": "Chapter 5: System A on one peak (Fig. 5-2 to 5-7)",
+    "ch6-corridor-a": "Chapter 6.1: the corridor with System A (Fig. 6-2 to 6-5)",
+    "ch6-single-walk": "Chapter 6.3: one walk to the lower peak with A, R and A-R (Fig. 6-13)",
+    "ch6-corridor-ar": "Chapter 6.4: the corridor with System A-R (Fig. 6-14 to 6-17)",
+    "ch6-clicks": "Chapter 6.5: teaching by sparse, noisy clicks (Fig. 6-19 to 6-21)",
+}
+
+
+# -- running ---------------------------------------------------------------------------------
+def run_all(runs: Path, seeds: int, jobs: int, quick: bool = False,
+            names: Sequence[str] = ORDER) -> dict[str, Any]:
+    """Run the protocols into ``runs/NAME``; returns their wall times."""
+    import os
+
+    timing: dict[str, Any] = {"protocols": {}, "cpu_count": os.cpu_count(), "jobs": jobs,
+                              "seeds": seeds, "load_average_start": os.getloadavg()[0]}
+    start = time.perf_counter()
+    for name in names:
+        t0 = time.perf_counter()
+        reproduce(name, ReproduceOptions(seeds=seeds, out=runs / name, jobs=jobs, quick=quick,
+                                         show_progress=None))
+        timing["protocols"][name] = round(time.perf_counter() - t0, 1)
+    timing["total_s"] = round(time.perf_counter() - start, 1)
+    timing["load_average_end"] = os.getloadavg()[0]
+    # a run with more seeds computes only the seeds not yet done: keep every round's times
+    path = runs / "timing.json"
+    rounds = json.loads(path.read_text())["rounds"] if path.is_file() else []
+    rounds = [r for r in rounds if r["seeds"] < seeds and r.get("quick") == quick]
+    timing["quick"] = quick
+    rounds.append(timing)
+    atomic_write_bytes(path, (json.dumps({"rounds": rounds}, indent=1) + "\n").encode())
+    return timing
+
+
+# -- formatting ------------------------------------------------------------------------------
+def _num(v: Any) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            return "-"
+        if v != 0 and (abs(v) < 1e-2 or abs(v) >= 1e4):
+            return f"{v:.2e}"
+        return f"{v:.3g}"
+    if isinstance(v, list):
+        return "[" + ", ".join(_num(x) for x in v) + "]"
+    return str(v)
+
+
+def _spread(s: dict[str, Any] | None) -> str:
+    """``median (IQR q25-q75; range min-max; n)``."""
+    if not s:
+        return "-"
+    if "median" not in s:
+        return ", ".join(f"{k} {_num(v)}" for k, v in s.items())
+    if s.get("n", 0) == 0:
+        return "no value (n = 0)"
+    return (f"**{_num(s['median'])}** (IQR {_num(s['q25'])} to {_num(s['q75'])}; range "
+            f"{_num(s['min'])} to {_num(s['max'])}; n = {s['n']})")
+
+
+def _measured(m: dict[str, Any]) -> str:
+    if "median" in m:
+        return _spread(m)
+    parts = []
+    for k, v in m.items():
+        parts.append(f"{k.replace('_', ' ')}: " + (_spread(v) if isinstance(v, dict)
+                                                    else f"**{_num(v)}**"))
+    return "; ".join(parts)
+
+
+def _verdict(v: str) -> str:
+    return {"reproduced": "reproduced", "not reproduced": "**not reproduced**"}.get(v, v)
+
+
+def _table(rows: list[list[str]], header: list[str]) -> list[str]:
+    out = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
+    out += ["| " + " | ".join(c.replace("|", "/") for c in r) + " |" for r in rows]
+    return out
+
+
+def _load(runs: Path, name: str) -> dict[str, Any] | None:
+    path = runs / name / "summary.json"
+    if not path.is_file():
+        return None
+    data: dict[str, Any] = json.loads(path.read_text())
+    return data
+
+
+# -- cross-protocol contrasts ----------------------------------------------------------------
+def corridor_contrasts(a: dict[str, Any] | None, ar: dict[str, Any] | None
+                       ) -> list[dict[str, Any]]:
+    """The corridor's A-R against A: lower-half successes and retention of the upper peak."""
+    if a is None or ar is None:
+        return []
+    from scipy.stats import mannwhitneyu
+
+    sa = [s["lower_successes"] for s in a["per_seed"]]
+    sar = [s["lower_successes"] for s in ar["per_seed"]]
+    med_a = a["metrics"]["lower_successes"]["median"]
+    med_ar = ar["metrics"]["lower_successes"]["median"]
+    p = float(mannwhitneyu(sar, sa, alternative="greater").pvalue) if sa and sar else math.nan
+    clearly = med_ar is not None and med_a is not None and med_ar - med_a >= 3 and p < 0.05
+    ratios = []
+    for axis in ("x", "y"):
+        ma = a["metrics"][f"retention_mse_{axis}"]["median"]
+        mar = ar["metrics"][f"retention_mse_{axis}"]["median"]
+        ratios.append(mar / ma if ma and mar is not None else None)
+    return [
+        {"claim": "A-R succeeds on more lower walks than A",
+         "thesis": "A-R: 18 of 20 lower walks succeed; A: the desired performance is not "
+         "reached", "measured": f"median lower successes A-R {_num(med_ar)} against A "
+         f"{_num(med_a)} (one-sided Mann-Whitney p = {_num(p)})",
+         "verdict": "reproduced" if clearly else "not reproduced"},
+        {"claim": "A-R keeps the upper peak as A does",
+         "thesis": "A-R's upper surface is as close to the old one as A's",
+         "measured": "median retention MSE of A-R over A's, per axis: " + _num(ratios),
+         "verdict": "reproduced" if all(r is not None and r <= 2 for r in ratios)
+         else "not reproduced"},
+    ]
+
+
+# -- the page ---------------------------------------------------------------------------------
+def _figures(runs: Path, docs: Path, name: str, summary: dict[str, Any]) -> list[str]:
+    out = docs / "figures" / "reproduction"
+    lines = []
+    for fig in DOC_FIGURES[name]:
+        src = runs / name / "figures" / fig
+        if not src.is_file():
+            continue
+        dst = out / f"{name}-{fig}"
+        shrink_png(src, dst, FIGURE_WIDTH)
+        lines.append(f"![{name}: {fig[:-4]}](figures/reproduction/{dst.name})")
+    return lines
+
+
+def shrink_png(src: Path, dst: Path, width: int) -> Path:
+    """Copy a PNG at most ``width`` pixels wide, in 64 colours, to keep the docs small."""
+    from PIL import Image
+
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    with Image.open(src) as img:
+        rgb = img.convert("RGB")
+        if rgb.width > width:
+            rgb = rgb.resize((width, round(rgb.height * width / rgb.width)),
+                             Image.Resampling.LANCZOS)
+        rgb.quantize(colors=64).save(dst, optimize=True)
+    return dst
+
+
+def _claims_rows(summary: dict[str, Any]) -> list[list[str]]:
+    rows = []
+    for c in summary.get("claims", []):
+        unit = f" ({c['unit']})" if c.get("unit") else ""
+        measured = c["measured"] if isinstance(c["measured"], str) else _measured(c["measured"])
+        rows.append([c["claim"], c["thesis"], measured + unit, _verdict(c["verdict"])])
+    return rows
+
+
+def _timing_lines(present: dict[str, dict[str, Any]], rounds: list[dict[str, Any]]
+                  ) -> list[str]:
+    """The suite's cost: CPU time per protocol, the wall time that implies on 2 free cores,
+    and the wall time measured by ``--run`` under whatever else shared the machine."""
+    timed = {n: s["timing"] for n, s in present.items() if "timing" in s}
+    if not timed:
+        return []
+    cpu = sum(t.get("cpu_s", 0.0) for t in timed.values())
+    per = ", ".join(f"{n} {t.get('cpu_s', 0.0):.0f} s" for n, t in timed.items())
+    lines = [f"- Cost of the whole suite: **{cpu / 60:.1f} CPU minutes** ({per}), so "
+             f"**{cpu / 120:.1f} min** of wall time on 2 free cores with `--jobs 2`."]
+    if rounds:
+        wall = sum(r["total_s"] for r in rounds)
+        loads = [r["load_average_start"] for r in rounds] + [r["load_average_end"]
+                                                              for r in rounds]
+        lines.append(f"- Measured: **{wall / 60:.1f} min** of wall time with "
+                     f"{rounds[-1]['jobs']} workers on {rounds[-1]['cpu_count']} cores, in "
+                     f"{len(rounds)} round(s) of `--run` up to {rounds[-1]['seeds']} seeds "
+                     f"(each round computes only the seeds not yet done), while other work "
+                     f"shared the machine: load average {min(loads):.1f} to {max(loads):.1f}.")
+    return lines
+
+
+SECTION_NOTES = {
+    "ch5-one-peak": [
+        "40 walks of 400 steps on `one-peak`; walks 1-3 start on the reward slope, the rest "
+        "anywhere; weights never reset (5.4.1). Success: the top reward step held for the "
+        "last 20 steps.",
+        "Oscillation at the peak: half the peak-to-peak swing of each output over the last 20 "
+        "steps of the successful walks among walks 31-40, as a share of K = 500 mm/step "
+        "(the largest axis; per-seed median).",
+        "Flat-area starts: the random-start walks (4-40) whose start has reward 0.",
+    ],
+    "ch6-corridor-a": [
+        "40 walks in the upper half (`corridor`), then 20 in the lower (`corridor-lower`), "
+        "400 steps each, random starts within the half; walks 41-60 are the lower half.",
+        "A failed lower walk that ends with reward >= the `near_goal_reward` counts as a "
+        "local minimum near the goal.",
+        "Retention MSE: the upper half of the output surface after walk 60 against after walk "
+        "40, per output network, in units of K.",
+    ],
+    "ch6-single-walk": [
+        "From the state of `ch6-corridor-a` after its walk 40 (the same seed), one 400-step "
+        "walk in the lower half from [-700, -1300] mm, with A, R and A-R each from the "
+        "identical state (its checkpoint with the system changed).",
+        "Stops: the top step held for the last 20 steps; stop step: the step from which it "
+        "stayed; enters and leaves: at least 2 entries into and 2 exits from the top step.",
+        "Retention MSE: the upper half of the output surface after the walk against before, "
+        "per output network, in units of K; the ratios are taken seed by seed.",
+    ],
+    "ch6-corridor-ar": [
+        "As `ch6-corridor-a`, with both threads (Fig. 6-10).",
+    ],
+    "ch6-clicks": [
+        "A simulated person comments on a random share `comment_rate` of steps: +1 when the "
+        "move ended at the goal (within `goal_radius_mm`) or brought the robot at least "
+        "`progress_mm` nearer along the wanted route, else -1; a share `wrong_clicks` of "
+        "clicks is flipped. Rules 6-3 and 6-4 select the training data; System A-R.",
+        "Phases: `target` [-1000, 1000] mm straight, from random weights; `around` the same "
+        "goal around a disc about the person (do not cross their front or back), from the "
+        "learnt state; `difficult` [1000, -1000] mm around the disc, from random weights.",
+        "A walk ends when the robot has stayed at the goal for `hold` steps, or after "
+        "`max_steps`. The person stops giving feedback after a walk in which the robot "
+        "reached and held the goal within `prompt_steps` steps (walks until satisfied); "
+        "`check_walks` silent walks then test what was learnt.",
+    ],
+}
+
+
+def _details(name: str, s: dict[str, Any]) -> list[str]:
+    m = s.get("metrics", {})
+    rows: list[list[str]] = []
+    if name == "ch6-single-walk":
+        for system, v in m.get("systems", {}).items():
+            for k, val in v.items():
+                rows.append([f"{system}: {k.replace('_', ' ')}",
+                             _spread(val) if isinstance(val, dict) else _num(val)])
+        for k, val in m.get("retention_ratios", {}).items():
+            rows.append([k.replace("_", " "), _spread(val)])
+        u = m.get("upper_success_rate_from_walk_2")
+        rows.append(["upper walks 2-40 that succeed (System A)", _spread(u)])
+    elif name == "ch6-clicks":
+        for phase, v in m.items():
+            for k, val in v.items():
+                if k == "route":
+                    rows.append([f"{phase}: route", f"goal {_num(val['goal_mm'])} mm, "
+                                 f"keep-out radius {_num(val['keep_out_mm'])} mm"])
+                    continue
+                rows.append([f"{phase}: {k.replace('_', ' ')}",
+                             _spread(val) if isinstance(val, dict) else _num(val)])
+    else:
+        for k, val in m.items():
+            rows.append([k.replace("_", " "), _spread(val) if isinstance(val, dict)
+                         else _num(val)])
+    return _table(rows, ["measurement", "median over seeds (spread)"])
+
+
+def write_page(runs: Path, docs: Path) -> Path:
+    """Write ``docs/reproduction.md``, its figures and ``reproduction-summary.json``."""
+    summaries = {n: _load(runs, n) for n in ORDER}
+    present = {n: s for n, s in summaries.items() if s is not None}
+    timing_path = runs / "timing.json"
+    rounds = json.loads(timing_path.read_text())["rounds"] if timing_path.is_file() else []
+    contrasts = corridor_contrasts(summaries["ch6-corridor-a"], summaries["ch6-corridor-ar"])
+    shutil.rmtree(docs / "figures" / "reproduction", ignore_errors=True)
+
+    lines = ["# Reproducing the thesis's Chapters 5 and 6", "",
+             "<!-- Generated by `python -m uwl.reproduce.report_doc` from the protocols' "
+             "summary.json files. Do not edit by hand. -->", "",
+             "Each experiment is a named, seeded protocol, `uwl reproduce NAME --seeds N`, "
+             "run over many seeds; the thesis reports one run of each, read off its figures. "
+             "Per experiment: the thesis's claim, our median and spread over seeds, a "
+             "verdict, and the figures of the seed nearest the median. Every number below "
+             "comes from the runs' `summary.json`.", ""]
+    seeds = sorted({len(s["seeds"]) for s in present.values()})
+    quick = any(s.get("quick") for s in present.values())
+    variants = sorted({s.get("variant", "?") for s in present.values()})
+    lines += [f"- Seeds per protocol: {', '.join(map(str, seeds))}"
+              + (" (a `--quick` budget: the numbers mean nothing)" if quick else ""),
+              f"- Method: `{', '.join(variants)}`: "
+              + ("the thesis's method as written (`LearnerConfig.faithful`: plain "
+                 "incremental backpropagation with the rates 5-10 and 6-2, rules 8-6/8-7 or "
+                 "6-3/6-4, no probes; H = 1 and initial weights in ±0.3, the best of the "
+                 "sweeps in `docs/choices.md`)" if variants == ["thesis"] else
+                 "see each section"),
+              "- Regenerate: `python -m uwl.reproduce.report_doc --run --seeds 20 --jobs 2` "
+              "(or run each `uwl reproduce NAME --seeds 20 --out runs/reproduce/NAME`, "
+              "`ch6-corridor-a` before `ch6-single-walk`, then "
+              "`python -m uwl.reproduce.report_doc`)."]
+    lines += _timing_lines(present, rounds)
+    lines += ["", "## Verdicts", ""]
+    rows = []
+    for n, s in present.items():
+        for r in _claims_rows(s):
+            rows.append([f"`{n}`", *r])
+    for c in contrasts:
+        rows.append(["`ch6-corridor-a` vs `-ar`", c["claim"], c["thesis"], c["measured"],
+                     _verdict(c["verdict"])])
+    lines += _table(rows, ["protocol", "claim", "the thesis", "ours: median (spread)",
+                           "verdict"])
+    for n in ORDER:
+        found = summaries[n]
+        lines += ["", f"## {TITLES[n]}", ""]
+        if found is None:
+            lines += [f"Not run: no `{n}/summary.json` under the runs folder."]
+            continue
+        s = found
+        lines += [f"`uwl reproduce {n}`: {len(s['seeds'])} seeds "
+                  f"({s['seeds'][0]}-{s['seeds'][-1]}), method `{s.get('variant')}`, "
+                  f"figures from seed {s.get('representative_seed')} (nearest the median)."
+                  , ""]
+        lines += [f"- {t}" for t in SECTION_NOTES[n]]
+        budget = s.get("budget", {})
+        extra = {k: s[k] for k in ("comment_rate", "wrong_clicks", "goal_radius_mm",
+                                   "progress_mm", "near_goal_reward", "lower_seed_offset")
+                 if k in s}
+        lines.append("- Budget: " + ", ".join(f"{k} {_num(v)}" for k, v in
+                                               {**budget, **extra}.items()))
+        lines += ["", *_table(_claims_rows(s), ["claim", "the thesis", "ours", "verdict"])]
+        if n == "ch6-corridor-ar" and contrasts:
+            lines += ["", "Against `ch6-corridor-a`:", ""]
+            lines += _table([[c["claim"], c["thesis"], c["measured"], _verdict(c["verdict"])]
+                             for c in contrasts], ["claim", "the thesis", "ours", "verdict"])
+        lines += ["", "<details><summary>All measurements</summary>", "", *_details(n, s), "",
+                  "</details>", ""]
+        lines += _figures(runs, docs, n, s)
+    lines += ["", "## Choices where the thesis is silent", "", *CHOICES, "",
+              "## What was tried where a claim did not reproduce", "", *TRIED, ""]
+    page = docs / "reproduction.md"
+    atomic_write_bytes(page, ("\n".join(lines) + "\n").encode())
+    compact = {n: {k: s[k] for k in ("seeds", "quick", "variant", "metrics", "claims",
+                                      "representative_seed", "timing") if k in s}
+               for n, s in present.items()}
+    compact["corridor_contrasts"] = contrasts  # type: ignore[assignment]
+    if rounds:
+        compact["suite_timing"] = rounds  # type: ignore[assignment]
+    atomic_write_bytes(docs / "reproduction-summary.json",
+                       (json.dumps(compact, indent=1) + "\n").encode())
+    return page
+
+
+CHOICES = [
+    "- **Method.** The thesis's method as written (`LearnerConfig.faithful`). Its open values "
+    "(H of 5-10, the initial weights) are the best of the sweeps in `docs/choices.md`; none "
+    "was chosen on these protocols. uwl's default (normalised steps and probes) can be run "
+    "from Python: each protocol's `run` takes `variant=\"uwl\"`.",
+    "- **Success** of a walk: the top reward step held for the last 20 of its steps.",
+    "- **Oscillation at the peak**: half the peak-to-peak swing of the output over the last "
+    "20 steps of a successful walk, the largest axis, over K (5 mm is 1% of K = 500 mm).",
+    "- **Integrated output surface**: the output field on a 60 x 60 grid of cell centres, "
+    "integrated as a gradient by sparse least squares with the trapezoidal rule (as "
+    "`intgrad2`), normalised to [0, 1], and correlated (Pearson) with the reward over the "
+    "points where the reward is above 0, within the half that was walked when stated.",
+    "- **Retention MSE**: per output network, the mean over a 60 x 30 grid on the upper half "
+    "of the squared difference of the two outputs over K.",
+    "- **Corridor starts**: random within the half, none restricted to the slope (6.1.2); "
+    "the lower half's starts drawn from seed + 10000.",
+    "- **Single walk**: A, R and A-R start from the checkpoint of the A learner after its "
+    "40 upper walks, with only the system changed; R and A-R keep its memory and weights.",
+    "- **Clicks**: the person is simulated (the thesis had three people): the click judges "
+    "the move against the wanted route (straight, or around a 900 mm disc about the "
+    "person); 10% of clicks are wrong (the thesis gives no figure); the person stops "
+    "teaching after a walk that reached and held the goal within 400 steps; walks end "
+    "once the goal is held for 20 steps or after 2000 steps; at most 6 taught walks per "
+    "phase; 5 silent check walks of 400 steps.",
+    "- **Figures**: drawn from the seed whose headline figure lies nearest the median "
+    "(the lowest such seed).",
+]
+
+TRIED = [
+    "- For the thesis's method, the sweeps of H and the initial weights in "
+    "`docs/choices.md` (`sweep1`, `sweep4`, `sweep5`, `sweep7`): the values used here are "
+    "their best on the one-peak protocol; larger rates saturate the networks, smaller ones "
+    "learn too slowly within 40 walks.",
+    "- uwl's additions (normalised steps, probes; `docs/choices.md`) are kept beside the "
+    "faithful method and can be run on the same protocols with `variant=\"uwl\"`; they "
+    "were tuned on the one-peak preference only, not on these protocols.",
+    "- Nothing in a protocol was changed to make a claim pass: the budgets, success test "
+    "and thresholds are those stated above, fixed before the runs.",
+]
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point: ``--run`` runs the protocols first, then the page is written."""
+    parser = argparse.ArgumentParser(prog="python -m uwl.reproduce.report_doc",
+                                     description=__doc__.splitlines()[0])
+    parser.add_argument("--run", action="store_true", help="run the protocols first")
+    parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--runs", type=Path, default=Path("runs/reproduce"))
+    parser.add_argument("--docs", type=Path, default=Path("docs"))
+    args = parser.parse_args(argv)
+    if args.run:
+        run_all(args.runs, args.seeds, args.jobs, args.quick)
+    page = write_page(args.runs, args.docs)
+    print(f"wrote {page}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
