@@ -210,6 +210,11 @@ def run(options: ReproduceOptions, variant: Variant = "thesis") -> dict[str, Any
         claim("walks from the flat area succeed", "the walks that start on the flat "
                "surface locate the goal", flat, flat["median"] is not None
                and flat["median"] >= 0.95),
+        claim("late MSE", "about 1e-3 for the Y network and under 1e-4 for the X network "
+              "(read here as Y <= 3e-3, X <= 1e-4)",
+              {"x": metrics["late_mse_x"], "y": metrics["late_mse_y"]},
+              _at_most(metrics["late_mse_x"], 1e-4) and _at_most(metrics["late_mse_y"], 3e-3),
+              unit="adaptive MSE over the last walk, per axis network"),
     ]
     return {
         "variant": variant,
@@ -232,6 +237,10 @@ def run(options: ReproduceOptions, variant: Variant = "thesis") -> dict[str, Any
             f"succeed at median {flat['median']}",
         ],
     }
+
+
+def _at_most(s: dict[str, Any], bound: float) -> bool:
+    return s["median"] is not None and s["median"] <= bound
 
 
 PROTOCOL_FUNCTIONS = {"ch5-one-peak": run}

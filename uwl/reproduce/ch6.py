@@ -271,6 +271,11 @@ def run_corridor(options: ReproduceOptions, system: System, variant: Variant = "
             fails, fails["median"] is not None and fails["median"] >= 2,
             unit="lower walks that fail"))
     upper = metrics["upper_success_rate_from_walk_2"]
+    claims.insert(0, claim(
+        "the upper half is learnt", "after a failed first walk, the further upper walks "
+        "succeed (median >= 0.9 over walks 2-40)", upper,
+        upper["median"] is not None and upper["median"] >= 0.9,
+        unit="upper walks 2-40 that succeed"))
     return {
         "variant": variant,
         "system": system,

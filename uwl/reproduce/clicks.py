@@ -203,7 +203,7 @@ class Budget:
     check_steps: int
 
 
-FULL = Budget(max_walks=6, max_steps=2000, prompt_steps=400, hold=20, check_walks=5,
+FULL = Budget(max_walks=5, max_steps=2000, prompt_steps=400, hold=20, check_walks=3,
               check_steps=400)
 QUICK = Budget(max_walks=2, max_steps=40, prompt_steps=20, hold=3, check_walks=1,
                check_steps=20)

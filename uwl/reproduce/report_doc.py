@@ -4,9 +4,12 @@ Usage::
 
     python -m uwl.reproduce.report_doc --run --seeds 20 --jobs 2   # run, then write
     python -m uwl.reproduce.report_doc                             # write from the runs
+    python -m uwl.reproduce.report_doc --run --variant uwl --runs runs/reproduce-uwl
+    python -m uwl.reproduce.report_doc --beside runs/reproduce-uwl # both methods
 
 ``--run`` runs the five protocols in order (``ch6-single-walk`` after ``ch6-corridor-a``,
-whose state after walk 40 it starts from) into ``RUNS/NAME`` and times them. The page, its
+whose state after walk 40 it starts from) into ``RUNS/NAME`` and times them; seeds already
+done there are reused, so ``--seeds 10`` after ``--seeds 5`` computes five more. The page, its
 figures (shrunk copies of the protocols' own) and a compact ``reproduction-summary.json``
 are then written from the ``summary.json`` files alone: every number on the page comes from
 a run, none is typed.
@@ -19,12 +22,14 @@ import json
 import math
 import shutil
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 from uwl.checkpoint import atomic_write_bytes
 from uwl.reproduce import ReproduceOptions, reproduce
+from uwl.reproduce.common import VARIANTS, Variant
 
 ORDER = ("ch5-one-peak", "ch6-corridor-a", "ch6-single-walk", "ch6-corridor-ar", "ch6-clicks")
 """The protocols, in the order they run."""
@@ -52,8 +57,30 @@ TITLES = {
 
 
 # -- running ---------------------------------------------------------------------------------
+def _protocol_functions() -> dict[str, Callable[..., dict[str, Any]]]:
+    from uwl.reproduce import ch5, ch6, clicks
+
+    return {"ch5-one-peak": ch5.run, "ch6-corridor-a": partial(ch6.run_corridor, system="A"),
+            "ch6-single-walk": ch6.run_single_walk,
+            "ch6-corridor-ar": partial(ch6.run_corridor, system="AR"), "ch6-clicks": clicks.run}
+
+
+def run_variant(name: str, options: ReproduceOptions, variant: Variant) -> dict[str, Any]:
+    """Run protocol ``name`` with the method ``variant`` and write its ``summary.json``, as
+    :func:`uwl.reproduce.reproduce` does for the thesis's method."""
+    if variant == "thesis":
+        return reproduce(name, options)
+    options.out.mkdir(parents=True, exist_ok=True)
+    summary = _protocol_functions()[name](options, variant=variant)
+    summary = {"protocol": name, "seeds": options.seed_list, "quick": options.quick,
+               **summary}
+    atomic_write_bytes(options.out / "summary.json",
+                       (json.dumps(summary, indent=1) + "\n").encode())
+    return summary
+
+
 def run_all(runs: Path, seeds: int, jobs: int, quick: bool = False,
-            names: Sequence[str] = ORDER) -> dict[str, Any]:
+            names: Sequence[str] = ORDER, variant: Variant = "thesis") -> dict[str, Any]:
     """Run the protocols into ``runs/NAME``; returns their wall times."""
     import os
 
@@ -62,8 +89,8 @@ def run_all(runs: Path, seeds: int, jobs: int, quick: bool = False,
     start = time.perf_counter()
     for name in names:
         t0 = time.perf_counter()
-        reproduce(name, ReproduceOptions(seeds=seeds, out=runs / name, jobs=jobs, quick=quick,
-                                         show_progress=None))
+        run_variant(name, ReproduceOptions(seeds=seeds, out=runs / name, jobs=jobs,
+                                           quick=quick, show_progress=None), variant)
         timing["protocols"][name] = round(time.perf_counter() - t0, 1)
     timing["total_s"] = round(time.perf_counter() - start, 1)
     timing["load_average_end"] = os.getloadavg()[0]
@@ -170,6 +197,19 @@ def corridor_contrasts(a: dict[str, Any] | None, ar: dict[str, Any] | None
 
 
 # -- the page ---------------------------------------------------------------------------------
+def _contrast_rows(contrasts: list[dict[str, Any]], alt: list[dict[str, Any]] | None
+                   ) -> list[list[str]]:
+    rows = []
+    others = {c["claim"]: c for c in alt or []}
+    for c in contrasts:
+        row = [c["claim"], c["thesis"], c["measured"], _verdict(c["verdict"])]
+        if alt is not None:
+            o = others.get(c["claim"])
+            row += [o["measured"], _verdict(o["verdict"])] if o else ["-", "-"]
+        rows.append(row)
+    return rows
+
+
 def _figures(runs: Path, docs: Path, name: str, summary: dict[str, Any]) -> list[str]:
     out = docs / "figures" / "reproduction"
     lines = []
@@ -197,13 +237,23 @@ def shrink_png(src: Path, dst: Path, width: int) -> Path:
     return dst
 
 
-def _claims_rows(summary: dict[str, Any]) -> list[list[str]]:
+def _claims_rows(summary: dict[str, Any], other: dict[str, Any] | None = None
+                 ) -> list[list[str]]:
     rows = []
+    others = {c["claim"]: c for c in (other or {}).get("claims", [])}
     for c in summary.get("claims", []):
-        unit = f" ({c['unit']})" if c.get("unit") else ""
-        measured = c["measured"] if isinstance(c["measured"], str) else _measured(c["measured"])
-        rows.append([c["claim"], c["thesis"], measured + unit, _verdict(c["verdict"])])
+        row = [c["claim"], c["thesis"], _claim_value(c), _verdict(c["verdict"])]
+        if other is not None:
+            o = others.get(c["claim"])
+            row += [_claim_value(o), _verdict(o["verdict"])] if o else ["-", "-"]
+        rows.append(row)
     return rows
+
+
+def _claim_value(c: dict[str, Any]) -> str:
+    unit = f" ({c['unit']})" if c.get("unit") else ""
+    measured = c["measured"] if isinstance(c["measured"], str) else _measured(c["measured"])
+    return measured + unit
 
 
 def _timing_lines(present: dict[str, dict[str, Any]], rounds: list[dict[str, Any]]
@@ -214,18 +264,22 @@ def _timing_lines(present: dict[str, dict[str, Any]], rounds: list[dict[str, Any
     if not timed:
         return []
     cpu = sum(t.get("cpu_s", 0.0) for t in timed.values())
-    per = ", ".join(f"{n} {t.get('cpu_s', 0.0):.0f} s" for n, t in timed.items())
-    lines = [f"- Cost of the whole suite: **{cpu / 60:.1f} CPU minutes** ({per}), so "
-             f"**{cpu / 120:.1f} min** of wall time on 2 free cores with `--jobs 2`."]
+    per = ", ".join(f"{n} {t.get('cpu_s', 0.0):.0f} s for {len(present[n]['seeds'])} seeds"
+                    for n, t in timed.items())
+    at_20 = sum(t.get("cpu_s", 0.0) * 20 / len(present[n]["seeds"]) for n, t in timed.items())
+    lines = [f"- Cost of the seeds' computation: **{cpu / 60:.1f} CPU minutes** ({per}), "
+             f"so **{at_20 / 120:.1f} min** of wall time for the suite at 20 seeds on 2 "
+             "free cores with `--jobs 2` (CPU time per seed times 20, over 2; figures and "
+             "start-up add under a minute per protocol)."]
     if rounds:
         wall = sum(r["total_s"] for r in rounds)
-        loads = [r["load_average_start"] for r in rounds] + [r["load_average_end"]
-                                                              for r in rounds]
-        lines.append(f"- Measured: **{wall / 60:.1f} min** of wall time with "
-                     f"{rounds[-1]['jobs']} workers on {rounds[-1]['cpu_count']} cores, in "
-                     f"{len(rounds)} round(s) of `--run` up to {rounds[-1]['seeds']} seeds "
-                     f"(each round computes only the seeds not yet done), while other work "
-                     f"shared the machine: load average {min(loads):.1f} to {max(loads):.1f}.")
+        each = "; ".join(f"up to {r['seeds']} seeds, {r['total_s'] / 60:.1f} min with "
+                         f"{r['jobs']} worker(s), load average {r['load_average_start']:.1f} "
+                         f"to {r['load_average_end']:.1f}" for r in rounds)
+        lines.append(f"- Measured: **{wall / 60:.1f} min** of wall time on "
+                     f"{rounds[-1]['cpu_count']} cores in {len(rounds)} round(s) of `--run`, "
+                     f"each computing only the seeds not yet done ({each}); the load "
+                     "average above the core count is other work that shared the machine.")
     return lines
 
 
@@ -303,9 +357,15 @@ def _details(name: str, s: dict[str, Any]) -> list[str]:
     return _table(rows, ["measurement", "median over seeds (spread)"])
 
 
-def write_page(runs: Path, docs: Path) -> Path:
-    """Write ``docs/reproduction.md``, its figures and ``reproduction-summary.json``."""
+def write_page(runs: Path, docs: Path, other: Path | None = None) -> Path:
+    """Write ``docs/reproduction.md``, its figures and ``reproduction-summary.json``.
+
+    ``other`` holds the same protocols run with uwl's default method, if they were: their
+    claims are shown beside the thesis's method's.
+    """
     summaries = {n: _load(runs, n) for n in ORDER}
+    alt = {n: _load(other, n) for n in ORDER} if other is not None else {}
+    alt_contrasts = corridor_contrasts(alt.get("ch6-corridor-a"), alt.get("ch6-corridor-ar"))
     present = {n: s for n, s in summaries.items() if s is not None}
     timing_path = runs / "timing.json"
     rounds = json.loads(timing_path.read_text())["rounds"] if timing_path.is_file() else []
@@ -336,16 +396,22 @@ def write_page(runs: Path, docs: Path) -> Path:
               "`ch6-corridor-a` before `ch6-single-walk`, then "
               "`python -m uwl.reproduce.report_doc`)."]
     lines += _timing_lines(present, rounds)
+    shown_alt = any(v is not None for v in alt.values())
+    header = ["claim", "the thesis", "thesis's method: median (spread)", "verdict"]
+    if shown_alt:
+        header += ["uwl's default: median (spread)", "verdict"]
+        alt_seeds = sorted({len(v["seeds"]) for v in alt.values() if v is not None})
+        lines.append(f"- uwl's default method (normalised steps and probes, "
+                     f"`docs/choices.md`) on the same protocols, beside it: "
+                     f"{', '.join(map(str, alt_seeds))} seeds.")
     lines += ["", "## Verdicts", ""]
     rows = []
     for n, s in present.items():
-        for r in _claims_rows(s):
+        for r in _claims_rows(s, alt.get(n) or ({} if shown_alt else None)):
             rows.append([f"`{n}`", *r])
-    for c in contrasts:
-        rows.append(["`ch6-corridor-a` vs `-ar`", c["claim"], c["thesis"], c["measured"],
-                     _verdict(c["verdict"])])
-    lines += _table(rows, ["protocol", "claim", "the thesis", "ours: median (spread)",
-                           "verdict"])
+    contrast_rows = _contrast_rows(contrasts, alt_contrasts if shown_alt else None)
+    rows += [["`ch6-corridor-a` vs `-ar`", *r] for r in contrast_rows]
+    lines += _table(rows, ["protocol", *header])
     for n in ORDER:
         found = summaries[n]
         lines += ["", f"## {TITLES[n]}", ""]
@@ -364,16 +430,26 @@ def write_page(runs: Path, docs: Path) -> Path:
                  if k in s}
         lines.append("- Budget: " + ", ".join(f"{k} {_num(v)}" for k, v in
                                                {**budget, **extra}.items()))
-        lines += ["", *_table(_claims_rows(s), ["claim", "the thesis", "ours", "verdict"])]
-        if n == "ch6-corridor-ar" and contrasts:
-            lines += ["", "Against `ch6-corridor-a`:", ""]
-            lines += _table([[c["claim"], c["thesis"], c["measured"], _verdict(c["verdict"])]
-                             for c in contrasts], ["claim", "the thesis", "ours", "verdict"])
-        lines += ["", "<details><summary>All measurements</summary>", "", *_details(n, s), "",
-                  "</details>", ""]
+        lines += ["", *_table(_claims_rows(s, alt.get(n) or ({} if shown_alt else None)),
+                              header)]
+        if n == "ch6-corridor-ar" and contrast_rows:
+            lines += ["", "Against `ch6-corridor-a`:", "", *_table(contrast_rows, header)]
+        lines += ["", "<details><summary>All measurements, the thesis's method</summary>", "",
+                  *_details(n, s), "", "</details>", ""]
+        found_alt = alt.get(n)
+        if found_alt is not None:
+            lines += [f"<details><summary>All measurements, uwl's default "
+                      f"({len(found_alt['seeds'])} seeds)</summary>", "",
+                      *_details(n, found_alt), "", "</details>", ""]
         lines += _figures(runs, docs, n, s)
     lines += ["", "## Choices where the thesis is silent", "", *CHOICES, "",
-              "## What was tried where a claim did not reproduce", "", *TRIED, ""]
+              "## What was tried where a claim did not reproduce", "", *TRIED,
+              ("- uwl's default is shown beside the thesis's method in the tables above."
+               if shown_alt else
+               "- uwl's default was not run on these protocols for this page. To add it: "
+               "`python -m uwl.reproduce.report_doc --run --variant uwl --seeds 20 --runs "
+               "runs/reproduce-uwl`, then `python -m uwl.reproduce.report_doc --beside "
+               "runs/reproduce-uwl`."), ""]
     page = docs / "reproduction.md"
     atomic_write_bytes(page, ("\n".join(lines) + "\n").encode())
     compact = {n: {k: s[k] for k in ("seeds", "quick", "variant", "metrics", "claims",
@@ -390,8 +466,9 @@ def write_page(runs: Path, docs: Path) -> Path:
 CHOICES = [
     "- **Method.** The thesis's method as written (`LearnerConfig.faithful`). Its open values "
     "(H of 5-10, the initial weights) are the best of the sweeps in `docs/choices.md`; none "
-    "was chosen on these protocols. uwl's default (normalised steps and probes) can be run "
-    "from Python: each protocol's `run` takes `variant=\"uwl\"`.",
+    "was chosen on these protocols. uwl's default (normalised steps and probes) runs the "
+    "same protocols with `report_doc --variant uwl` (each protocol's `run` takes "
+    "`variant=\"uwl\"`).",
     "- **Success** of a walk: the top reward step held for the last 20 of its steps.",
     "- **Oscillation at the peak**: half the peak-to-peak swing of the output over the last "
     "20 steps of a successful walk, the largest axis, over K (5 mm is 1% of K = 500 mm).",
@@ -409,8 +486,8 @@ CHOICES = [
     "the move against the wanted route (straight, or around a 900 mm disc about the "
     "person); 10% of clicks are wrong (the thesis gives no figure); the person stops "
     "teaching after a walk that reached and held the goal within 400 steps; walks end "
-    "once the goal is held for 20 steps or after 2000 steps; at most 6 taught walks per "
-    "phase; 5 silent check walks of 400 steps.",
+    "once the goal is held for 20 steps or after 2000 steps; at most 5 taught walks per "
+    "phase (the thesis: fully learnt after about 5); 3 silent check walks of 400 steps.",
     "- **Figures**: drawn from the seed whose headline figure lies nearest the median "
     "(the lowest such seed).",
 ]
@@ -421,8 +498,8 @@ TRIED = [
     "their best on the one-peak protocol; larger rates saturate the networks, smaller ones "
     "learn too slowly within 40 walks.",
     "- uwl's additions (normalised steps, probes; `docs/choices.md`) are kept beside the "
-    "faithful method and can be run on the same protocols with `variant=\"uwl\"`; they "
-    "were tuned on the one-peak preference only, not on these protocols.",
+    "faithful method and run on the same protocols with `--variant uwl`; they were tuned "
+    "on the one-peak preference with System A-R only, not on these protocols.",
     "- Nothing in a protocol was changed to make a claim pass: the budgets, success test "
     "and thresholds are those stated above, fixed before the runs.",
 ]
@@ -438,11 +515,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--runs", type=Path, default=Path("runs/reproduce"))
     parser.add_argument("--docs", type=Path, default=Path("docs"))
+    parser.add_argument("--variant", choices=VARIANTS, default="thesis",
+                        help="the method --run runs: the thesis's (default) or uwl's")
+    parser.add_argument("--beside", type=Path, default=None,
+                        help="runs of uwl's default to show beside the thesis's method")
     args = parser.parse_args(argv)
     if args.run:
-        run_all(args.runs, args.seeds, args.jobs, args.quick)
-    page = write_page(args.runs, args.docs)
-    print(f"wrote {page}")
+        run_all(args.runs, args.seeds, args.jobs, args.quick, variant=args.variant)
+    if args.variant == "thesis":
+        page = write_page(args.runs, args.docs, args.beside)
+        print(f"wrote {page}")
     return 0
 
 
