@@ -356,6 +356,8 @@ def walk_events(reward: np.ndarray, top: float, hold: int) -> dict[str, Any]:
 
 
 SYSTEMS: tuple[System, ...] = ("A", "R", "AR")
+THESIS_RETENTION_A = (1.35e-5, 4.9e-4)
+"""System A's retention MSE vector after the single walk, as the thesis reports it (6.3.1)."""
 
 
 def corridor_state(corridor_out: Path, seed: int, budget: Budget, variant: Variant
@@ -539,6 +541,13 @@ def run_single_walk(options: ReproduceOptions, variant: Variant = "thesis") -> d
                "about step 270", {"rate": ar["stopped_rate"], "stop_step": ar["stop_step"]},
                ar["stopped_rate"] is not None and ar["stopped_rate"] >= 0.5,
                unit="share of seeds where A-R stops"),
+        claim("A keeps the upper peak", "A's retention MSE is [1.35e-5, 4.9e-4] (read here "
+              "as within 10x of it, per axis)",
+              {"x": a["retention_mse_x"], "y": a["retention_mse_y"]},
+              all(m["median"] is not None and m["median"] <= 10 * bound for m, bound in
+                  ((a["retention_mse_x"], THESIS_RETENTION_A[0]),
+                   (a["retention_mse_y"], THESIS_RETENTION_A[1]))),
+              unit="A's retention MSE per axis"),
         claim("A-R keeps the upper peak", "A-R's retention MSE equals A's (within 2x)",
                {"ratio_median": ar_ratio},
                all(v is not None and v <= 2.0 for v in ar_ratio),

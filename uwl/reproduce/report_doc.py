@@ -292,6 +292,7 @@ SECTION_NOTES = {
         "steps of the successful walks among walks 31-40, as a share of K = 500 mm/step "
         "(the largest axis; per-seed median).",
         "Flat-area starts: the random-start walks (4-40) whose start has reward 0.",
+        "Oscillations are rounded to 1e-6 of K (0.5 µm): a 0 means the robot stood still.",
     ],
     "ch6-corridor-a": [
         "40 walks in the upper half (`corridor`), then 20 in the lower (`corridor-lower`), "
@@ -383,7 +384,8 @@ def write_page(runs: Path, docs: Path, other: Path | None = None) -> Path:
     seeds = sorted({len(s["seeds"]) for s in present.values()})
     quick = any(s.get("quick") for s in present.values())
     variants = sorted({s.get("variant", "?") for s in present.values()})
-    lines += [f"- Seeds per protocol: {', '.join(map(str, seeds))}"
+    counts = ", ".join(f"`{n}` {len(s['seeds'])}" for n, s in present.items())
+    lines += [f"- Seeds per protocol: {counts}"
               + (" (a `--quick` budget: the numbers mean nothing)" if quick else ""),
               f"- Method: `{', '.join(variants)}`: "
               + ("the thesis's method as written (`LearnerConfig.faithful`: plain "
@@ -395,15 +397,20 @@ def write_page(runs: Path, docs: Path, other: Path | None = None) -> Path:
               "(or run each `uwl reproduce NAME --seeds 20 --out runs/reproduce/NAME`, "
               "`ch6-corridor-a` before `ch6-single-walk`, then "
               "`python -m uwl.reproduce.report_doc`)."]
+    if seeds and seeds[0] < 20 and not quick:
+        lines.append(f"- **Fewer than 20 seeds** for some protocols: this page was generated "
+                     f"from the seeds that had finished (as few as {seeds[0]}); the command "
+                     "above, which reuses them, completes the 20.")
     lines += _timing_lines(present, rounds)
     shown_alt = any(v is not None for v in alt.values())
     header = ["claim", "the thesis", "thesis's method: median (spread)", "verdict"]
     if shown_alt:
         header += ["uwl's default: median (spread)", "verdict"]
-        alt_seeds = sorted({len(v["seeds"]) for v in alt.values() if v is not None})
+        alt_counts = ", ".join(f"`{n}` {len(v['seeds'])} seeds" for n, v in alt.items()
+                               if v is not None)
         lines.append(f"- uwl's default method (normalised steps and probes, "
-                     f"`docs/choices.md`) on the same protocols, beside it: "
-                     f"{', '.join(map(str, alt_seeds))} seeds.")
+                     f"`docs/choices.md`) beside it, where it was run: {alt_counts} (a `-` "
+                     "marks a protocol not run with it).")
     lines += ["", "## Verdicts", ""]
     rows = []
     for n, s in present.items():
