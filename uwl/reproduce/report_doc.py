@@ -224,7 +224,7 @@ def _figures(runs: Path, docs: Path, name: str, summary: dict[str, Any]) -> list
 
 
 def shrink_png(src: Path, dst: Path, width: int) -> Path:
-    """Copy a PNG at most ``width`` pixels wide, in 64 colours, to keep the docs small."""
+    """Copy a PNG at most ``width`` pixels wide, in 128 colours, to keep the docs small."""
     from PIL import Image
 
     dst.parent.mkdir(parents=True, exist_ok=True)
@@ -233,7 +233,7 @@ def shrink_png(src: Path, dst: Path, width: int) -> Path:
         if rgb.width > width:
             rgb = rgb.resize((width, round(rgb.height * width / rgb.width)),
                              Image.Resampling.LANCZOS)
-        rgb.quantize(colors=64).save(dst, optimize=True)
+        rgb.quantize(colors=128).save(dst, optimize=True)
     return dst
 
 
