@@ -11,12 +11,13 @@ comparison harness reads.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any, Literal
 
 import gymnasium
 import numpy as np
 from gymnasium import spaces
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from uwl.checks import FloatArray
 from uwl.errors import UwlInputError
@@ -51,13 +52,18 @@ class PlantEnv(gymnasium.Env[Observation, Observation]):
     success
         ``"hold"`` (a walk that ends at the goal) or ``"survive"`` (an episode that lasts
         ``max_steps`` steps without failing).
+    starts
+        Fixed start states: episode ``i`` (counted from construction or from the last
+        seeded reset) starts at ``starts[i]``; episodes past the list are drawn as above.
+        This is how a comparison gives every learner the same start points.
     """
 
     metadata: dict[str, Any] = {"render_modes": []}  # noqa: RUF012 - gymnasium's convention
 
     def __init__(self, plant: Plant, teacher: Teacher | None = None,
                  reward: RewardMode = "delta", max_steps: int = 400, slope_starts: int = 0,
-                 hold: int = 20, success: SuccessRule = "hold"):
+                 hold: int = 20, success: SuccessRule = "hold",
+                 starts: Sequence[ArrayLike] | None = None):
         if reward not in ("delta", "level"):
             raise UwlInputError(f"reward must be 'delta' or 'level', got {reward!r}")
         if success not in ("hold", "survive"):
@@ -74,6 +80,8 @@ class PlantEnv(gymnasium.Env[Observation, Observation]):
         self.slope_starts = int(slope_starts)
         self.hold = int(hold)
         self.success_rule: SuccessRule = success
+        self.starts: list[FloatArray] = [self._start_state(f"starts[{i}]", x)
+                                         for i, x in enumerate(starts or [])]
         n, m = plant.n, plant.m
         self.observation_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (m,), np.float32)
@@ -99,6 +107,13 @@ class PlantEnv(gymnasium.Env[Observation, Observation]):
                                 f"got {action!r}")
         return np.clip(a, -1.0, 1.0) * self.plant.control_limit
 
+    def _start_state(self, name: str, value: ArrayLike) -> FloatArray:
+        start = np.asarray(value, dtype=np.float64).reshape(-1)
+        if start.shape != (self.plant.n,) or not np.all(np.isfinite(start)):
+            raise UwlInputError(f"{name} must be a finite state of shape ({self.plant.n},), "
+                                f"got {value!r}")
+        return start
+
     @property
     def state(self) -> FloatArray:
         """The plant's current state, in its own units."""
@@ -117,10 +132,9 @@ class PlantEnv(gymnasium.Env[Observation, Observation]):
             self.episodes = 0
         options = options or {}
         if "start" in options:
-            start = np.asarray(options["start"], dtype=np.float64).reshape(-1)
-            if start.shape != (self.plant.n,) or not np.all(np.isfinite(start)):
-                raise UwlInputError(f"options['start'] must be a finite state of shape "
-                                    f"({self.plant.n},), got {options['start']!r}")
+            start = self._start_state("options['start']", options["start"])
+        elif self.episodes < len(self.starts):
+            start = self.starts[self.episodes].copy()
         else:
             where: StartKind = "slope" if self.episodes < self.slope_starts else "any"
             start = self.plant.sample_start(self.np_random, where)

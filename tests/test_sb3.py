@@ -1,0 +1,44 @@
+"""stable-baselines3 on the gymnasium adapter, at tiny budgets (needs the extra)."""
+
+from __future__ import annotations
+
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+from plants.social import SocialPositioning
+from uwl.baselines.sb3 import train_sb3
+from uwl.compare_runs import starts_for
+from uwl.errors import UwlInputError
+from uwl.gym_env import PlantEnv
+
+
+def _env(seed: int) -> tuple[PlantEnv, list[list[float]]]:
+    plant = SocialPositioning("one-peak")
+    starts = [s.tolist() for s in starts_for(plant, 20, 3, seed)]
+    return PlantEnv(plant, max_steps=20, hold=5, starts=starts), starts
+
+
+def test_ppo_walks_start_where_they_are_told() -> None:
+    env, starts = _env(2)
+    run = train_sb3("ppo", env, 120, seed=2, hyperparameters={"n_steps": 40, "batch_size": 20})
+    assert run.steps >= 120 and len(run.episodes) >= 6
+    assert [e["start"] for e in run.episodes] == starts[:len(run.episodes)]
+    assert all(e["steps"] == 20 for e in run.episodes)
+    assert run.compute_s_per_step > 0
+
+
+def test_sac_is_seeded_and_stops_when_told() -> None:
+    got = []
+    for _ in range(2):
+        env, _ = _env(0)
+        run = train_sb3("sac", env, 200, seed=0, hyperparameters={"learning_starts": 20},
+                        stop_when=lambda eps: len(eps) >= 3)
+        got.append([(e["end"], e["regret"]) for e in run.episodes])
+    assert len(got[0]) == 3 and got[0] == got[1]
+
+
+def test_bad_algorithm() -> None:
+    env, _ = _env(0)
+    with pytest.raises(UwlInputError, match="algorithm"):
+        train_sb3("dqn", env, 10)  # type: ignore[arg-type]
