@@ -75,9 +75,9 @@ def test_mean_ci_by_hand() -> None:
 
 
 def test_ratio_counts_never_at_the_budget() -> None:
-    ours = {"walks_to_competence": [2, 4, 3], "max_walks": 50}
-    lri = {"walks_to_competence": [120, None, 200], "max_walks": 2000}
-    got = ratio(lri, ours, "walks_to_competence", "walks")
+    ours = {"walks_to_competence": [2, 4, 3], "walks_run": [50, 50, 50]}
+    lri = {"walks_to_competence": [120, None, 200], "walks_run": [130, 2000, 210]}
+    got = ratio(lri, ours, "walks_to_competence")
     assert got is not None
     assert got["value"] == pytest.approx(200 / 3) and got["at_least"]  # median of 120,200,2000
     line = describe("walks", got, 50.0, True)
@@ -86,9 +86,8 @@ def test_ratio_counts_never_at_the_budget() -> None:
     assert "missed by a factor of 2.50" in low
     reg = describe("regret", {"value": 3.0}, 2.0, False)
     assert "missed by a factor of 1.50" in reg
-    none = ratio({"walks_to_competence": [None], "max_walks": 9},
-                 {"walks_to_competence": [None], "max_walks": 9}, "walks_to_competence",
-                 "walks")
+    none = ratio({"walks_to_competence": [None], "walks_run": [9]},
+                 {"walks_to_competence": [None], "walks_run": [9]}, "walks_to_competence")
     assert none is not None and none["undetermined"] and math.isclose(none["value"], 1.0)
 
 
@@ -159,3 +158,17 @@ def test_compare_quick_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[
     assert (out / "learning_curve.png").stat().st_size > 1000
     assert "| oracle |" in (out / "comparison.md").read_text()
     assert "oracle" in capsys.readouterr().out
+
+
+def test_comparison_doc_quick(tmp_path: Path) -> None:
+    from uwl.comparison_doc import main as doc_main
+
+    docs = tmp_path / "docs"
+    assert doc_main(["--quick", "--seeds", "1", "--sb3-seeds", "1", "--runs",
+                     str(tmp_path / "runs"), "--docs", str(docs)]) == 0
+    text = (docs / "comparison.md").read_text()
+    assert "## one-peak" in text and "## corridor" in text and "## The targets" in text
+    assert "regret over walks 6-40, uwl / oracle" in text
+    assert (docs / "figures" / "comparison" / "corridor.png").is_file()
+    data = json.loads((docs / "comparison.json").read_text())
+    assert set(data["preferences"]) == {"one-peak", "corridor"}

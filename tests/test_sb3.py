@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import pytest
 
 pytest.importorskip("stable_baselines3")
 
 from plants.social import SocialPositioning
 from uwl.baselines.sb3 import train_sb3
+from uwl.cli import main
 from uwl.compare_runs import starts_for
 from uwl.errors import UwlInputError
 from uwl.gym_env import PlantEnv
@@ -42,3 +46,14 @@ def test_bad_algorithm() -> None:
     env, _ = _env(0)
     with pytest.raises(UwlInputError, match="algorithm"):
         train_sb3("dqn", env, 10)  # type: ignore[arg-type]
+
+
+def test_bench_vs_sac_times_both_side_by_side(tmp_path: Path,
+                                              capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--vs", "sac", "--steps", "120", "--out", str(out)]) == 0
+    figures = json.loads(out.read_text())
+    assert figures["steps_each"] == 120 and figures["walks_each"] == 1
+    assert figures["ratio_sac_over_uwl"] == pytest.approx(
+        figures["sac"]["s_per_step"] / figures["uwl"]["s_per_step"])
+    assert "SAC / uwl compute per step" in capsys.readouterr().out

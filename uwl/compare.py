@@ -20,7 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict
 from functools import partial
 from pathlib import Path
@@ -80,12 +80,19 @@ def _task(index: int, tasks: tuple[tuple[str, int], ...], folder: Path, preferen
 
 def run_all(preference: str, seeds: Sequence[int], out: Path, budget: Budget,
             methods: Sequence[str] = ALL_METHODS, jobs: int = 1,
-            show_progress: bool | None = None) -> dict[str, list[MethodRun]]:
-    """Every method's run for every seed, from the cache under ``out`` where it holds one."""
+            show_progress: bool | None = None,
+            seeds_by_method: Mapping[str, Sequence[int]] | None = None
+            ) -> dict[str, list[MethodRun]]:
+    """Every method's run for every seed, from the cache under ``out`` where it holds one.
+
+    ``seeds_by_method`` gives some methods other seeds than ``seeds`` (fewer SAC seeds
+    than uwl seeds where SAC's compute is short, say).
+    """
     for m in methods:
         if m not in ALL_METHODS:
             raise UwlInputError(f"unknown method {m!r}; expected one of {', '.join(ALL_METHODS)}")
-    tasks = tuple((m, int(s)) for m in methods for s in seeds)
+    chosen = dict(seeds_by_method or {})
+    tasks = tuple((m, int(s)) for m in methods for s in chosen.get(m, seeds))
     fn = partial(_task, tasks=tasks, folder=out, preference=preference, budget=budget)
     runs: dict[str, list[MethodRun]] = {m: [] for m in methods}
     with progress(len(tasks), f"compare {preference}", show_progress) as bar:
@@ -138,6 +145,7 @@ def method_summary(runs: list[MethodRun], budget: Budget) -> dict[str, Any]:
         "max_walks": runs[0].settings["max_walks"] if runs else None,
         "window_success": [window_success([w.success for w in r.walks], WINDOW) for r in runs],
         "competent_seeds": sum(c is not None for c in walks),
+        "stopped_at_deadline": [bool(r.extra.get("stopped_at_deadline")) for r in runs],
         "settings": runs[0].settings if runs else {},
         "ci": {"walks_to_competence": _ci(walks), "steps_to_competence": _ci(steps),
                "regret_40": _ci(regret), "regret_after_5": _ci(regret_after),
@@ -149,25 +157,28 @@ def method_summary(runs: list[MethodRun], budget: Budget) -> dict[str, Any]:
     return out
 
 
-def _censored(values: Sequence[int | None], cap: int | None) -> tuple[list[float], bool]:
-    """Values with a never-reached run counted at its cap; whether any was censored."""
-    got = [float(v) if v is not None else float(cap if cap is not None else math.inf)
-           for v in values]
+def _censored(summary: dict[str, Any], key: str) -> tuple[list[float], bool]:
+    """The per-seed values of ``key``, a never-competent run counted at what it ran (its
+    walks, or its environment steps); and whether any was so counted."""
+    values = summary[key]
+    ran = summary.get("walks_run" if key == "walks_to_competence" else "env_steps_run")
+    if ran is None or len(ran) != len(values):
+        ran = [math.inf] * len(values)
+    got = [float(v) if v is not None else float(r) for v, r in zip(values, ran, strict=True)]
     return got, any(v is None for v in values)
 
 
-def ratio(baseline: dict[str, Any], ours: dict[str, Any], key: str, cap_key: str
-          ) -> dict[str, Any] | None:
-    """Median ``key`` of ``baseline`` over median ``key`` of ``ours``.
+def ratio(baseline: dict[str, Any], ours: dict[str, Any], key: str) -> dict[str, Any] | None:
+    """Median ``key`` of ``baseline`` over median ``key`` of ``ours`` (medians over seeds).
 
-    A baseline run that never reached competence counts at its budget (so the ratio is a
-    lower bound, ``at_least``); a run of ours that never did counts at its budget too (an
-    upper bound, ``at_most``).
+    A baseline run that never reached competence counts at what it ran (so the ratio is a
+    lower bound, ``at_least``); a run of ours that never did counts so too (an upper
+    bound, ``at_most``); both: ``undetermined``.
     """
     if not baseline.get(key) or not ours.get(key):
         return None
-    b, b_cens = _censored(baseline[key], _cap(baseline, cap_key))
-    o, o_cens = _censored(ours[key], _cap(ours, cap_key))
+    b, b_cens = _censored(baseline, key)
+    o, o_cens = _censored(ours, key)
     mb, mo = _median(b), _median(o)
     if mb is None or mo is None:
         return None
@@ -177,15 +188,6 @@ def ratio(baseline: dict[str, Any], ours: dict[str, Any], key: str, cap_key: str
             "undetermined": b_cens and o_cens}
 
 
-def _cap(summary: dict[str, Any], cap_key: str) -> int | None:
-    if cap_key == "walks":
-        mw = summary.get("max_walks")
-        return None if mw is None else int(mw)
-    steps = summary.get("settings", {}).get("steps")
-    mw = summary.get("max_walks")
-    return None if steps is None or mw is None else int(steps) * int(mw)
-
-
 def ratios(summaries: dict[str, dict[str, Any]], budget: Budget) -> dict[str, Any]:
     """uwl against each baseline: walks and steps to competence, and regret."""
     ours = summaries.get("uwl-AR")
@@ -193,10 +195,10 @@ def ratios(summaries: dict[str, dict[str, Any]], budget: Budget) -> dict[str, An
     if ours is None:
         return out
     for m, s in summaries.items():
-        if m == "uwl-AR" or not s.get("seeds"):
-            continue
-        out[m] = {"walks": ratio(s, ours, "walks_to_competence", "walks"),
-                  "steps": ratio(s, ours, "steps_to_competence", "steps")}
+        if m in ("uwl-AR", "oracle") or not s.get("seeds"):
+            continue  # the oracle is competent from walk 1: its bar is the regret
+        out[m] = {"walks": ratio(s, ours, "walks_to_competence"),
+                  "steps": ratio(s, ours, "steps_to_competence")}
     orc = summaries.get("oracle")
     if orc and orc.get("seeds"):
         first = min(REGRET_FROM, budget.regret_walks)
@@ -256,8 +258,13 @@ def table(summaries: dict[str, dict[str, Any]]) -> str:
             vals = [w[i] for w in windows if len(w) > i]
             means.append(f"{sum(vals) / len(vals):.2f}")
         compute = [v * 1e6 for v in s["compute_s_per_step"]]
+        cut = [n for n, c in zip(s["env_steps_run"], s["stopped_at_deadline"], strict=True)
+               if c]
+        seeds_text = str(len(s["seeds"]))
+        if cut:
+            seeds_text += f" ({len(cut)} cut short at {', '.join(f'{n:,}' for n in cut)} steps)"
         lines.append(
-            f"| {LABELS[m]} | {len(s['seeds'])} | "
+            f"| {LABELS[m]} | {seeds_text} | "
             f"{_cell(s['walks_to_competence'], ci['walks_to_competence'])} | "
             f"{_cell(s['steps_to_competence'], ci['steps_to_competence'])} | "
             f"{_cell(s['regret_40'], ci['regret_40'], 1)} | "
@@ -268,10 +275,12 @@ def table(summaries: dict[str, dict[str, Any]]) -> str:
 
 def compare(preference: str, seeds: Sequence[int], out: Path, quick: bool = False,
             jobs: int = 1, methods: Sequence[str] | None = None,
-            show_progress: bool | None = None, figures: bool = True) -> dict[str, Any]:
+            show_progress: bool | None = None, figures: bool = True,
+            seeds_by_method: Mapping[str, Sequence[int]] | None = None) -> dict[str, Any]:
     """Run (or load) every method on ``preference`` and write the comparison under ``out``.
 
-    SAC and PPO are left out, with a note, when stable-baselines3 is not installed.
+    SAC and PPO are left out, with a note, when stable-baselines3 is not installed;
+    ``seeds_by_method`` gives some methods other seeds (see :func:`run_all`).
     """
     budget = QUICK if quick else FULL
     chosen = list(methods) if methods is not None else list(ALL_METHODS)
@@ -283,7 +292,9 @@ def compare(preference: str, seeds: Sequence[int], out: Path, quick: bool = Fals
             notes.append("stable-baselines3 is not installed: " + ", ".join(dropped) +
                          " left out (pip install -e '.[baselines]')")
     out.mkdir(parents=True, exist_ok=True)
-    runs = run_all(preference, seeds, out, budget, chosen, jobs, show_progress)
+    runs = run_all(preference, seeds, out, budget, chosen, jobs, show_progress,
+                   seeds_by_method)
+    runs = {m: r for m, r in runs.items() if r}
     summaries = {m: method_summary(r, budget) for m, r in runs.items()}
     name = next(iter(runs.values()))[0].preference if runs and seeds else preference
     result: dict[str, Any] = {
@@ -293,10 +304,11 @@ def compare(preference: str, seeds: Sequence[int], out: Path, quick: bool = Fals
         for m in (*METHODS, *[t for t in chosen if t not in METHODS])}
     result["ratios"] = ratios(summaries, budget)
     result["meta"] = {"preference": name, "seeds": list(seeds), "quick": quick,
+                      "seeds_by_method": {m: [r.seed for r in rs] for m, rs in runs.items()},
                       "budget": asdict(budget), "window": WINDOW, "targets": TARGETS,
                       "notes": notes,
-                      "runs": {m: [str(run_path(out, m, s).relative_to(out)) for s in seeds]
-                               for m in chosen}}
+                      "runs": {m: [str(run_path(out, m, r.seed).relative_to(out)) for r in rs]
+                               for m, rs in runs.items()}}
     atomic_write_bytes(out / "comparison.json", (json.dumps(result, indent=1) + "\n").encode())
     text = table(summaries)
     atomic_write_bytes(out / "comparison.md", (f"# {name}\n\n{text}\n").encode())

@@ -221,8 +221,14 @@ def _plant(preference: str) -> SocialPositioning:
 
 
 def run_method(method: str, preference: str, seed: int, budget: Budget = FULL,
-               show_progress: bool | None = None) -> MethodRun:
-    """Run ``method`` on ``preference`` with ``seed`` under ``budget``."""
+               show_progress: bool | None = None, deadline: float | None = None
+               ) -> MethodRun:
+    """Run ``method`` on ``preference`` with ``seed`` under ``budget``.
+
+    ``deadline`` (a ``time.time()`` value) cuts an SB3 run short when the machine has no
+    more time for it; the run then records ``extra["stopped_at_deadline"]`` and the steps
+    it took, and a never-competent run counts at those steps, not at the budget.
+    """
     settings = settings_for(method, budget)
     plant = _plant(preference)
     name = plant.preference.name
@@ -230,7 +236,7 @@ def run_method(method: str, preference: str, seed: int, budget: Budget = FULL,
     starts = starts_for(plant, n_walks, budget.slope_starts, seed)
     run = MethodRun(method, name, int(seed), settings)
     if method in SB3_SETTINGS:
-        return _run_sb3(run, plant, starts, budget, show_progress)
+        return _run_sb3(run, plant, starts, budget, show_progress, deadline)
     teacher = RewardTeacher(plant.reward)
     learner: ActObserve
     goal_stop = False
@@ -263,18 +269,27 @@ def run_method(method: str, preference: str, seed: int, budget: Budget = FULL,
 
 
 def _run_sb3(run: MethodRun, plant: Plant, starts: list[FloatArray], budget: Budget,
-             show_progress: bool | None) -> MethodRun:
+             show_progress: bool | None, deadline: float | None = None) -> MethodRun:
     from uwl.baselines.sb3 import train_sb3
     from uwl.gym_env import PlantEnv
 
     s = SB3_SETTINGS[run.method]
     env = PlantEnv(plant, reward=s["reward"], max_steps=budget.steps, hold=budget.hold,
                    starts=starts)
+    late: list[bool] = []
+
+    def stop(episodes: list[dict[str, Any]]) -> bool:
+        if deadline is not None and time.time() > deadline:
+            late.append(True)
+            return True
+        return len(episodes) >= budget.regret_walks and competence_established(
+            [e["success"] for e in episodes])
+
     result = train_sb3(s["algorithm"], env, budget.sb3_steps, seed=run.seed,
-                       hyperparameters=s["hyperparameters"],
-                       stop_when=lambda eps: len(eps) >= budget.regret_walks
-                       and competence_established([e["success"] for e in eps]),
+                       hyperparameters=s["hyperparameters"], stop_when=stop,
                        show_progress=show_progress)
+    if late:
+        run.extra["stopped_at_deadline"] = True
     run.walks = [Walk(int(e["steps"]), bool(e["success"]), float(e["regret"]))
                  for e in result.episodes]
     run.env_steps = result.steps
@@ -283,7 +298,8 @@ def _run_sb3(run: MethodRun, plant: Plant, starts: list[FloatArray], budget: Bud
 
 
 def load_or_run(folder: Path, method: str, preference: str, seed: int, budget: Budget = FULL,
-                show_progress: bool | None = None) -> MethodRun:
+                show_progress: bool | None = None, deadline: float | None = None
+                ) -> MethodRun:
     """The cached run under ``folder`` when its settings match, else a new run, cached."""
     path = run_path(folder, method, seed)
     settings = settings_for(method, budget)
@@ -291,7 +307,7 @@ def load_or_run(folder: Path, method: str, preference: str, seed: int, budget: B
         cached = MethodRun.from_json(json.loads(path.read_text()))
         if cached.settings == json.loads(json.dumps(settings)):
             return cached
-    run = run_method(method, preference, seed, budget, show_progress)
+    run = run_method(method, preference, seed, budget, show_progress, deadline)
     path.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_bytes(path, (json.dumps(run.to_json()) + "\n").encode())
     return run
@@ -310,11 +326,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("method", choices=ALL_METHODS)
     parser.add_argument("seeds", type=int, nargs="+")
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--deadline", default=None,
+                        help="HH:MM (UTC, today): stop an SB3 run there, keeping its walks")
     args = parser.parse_args(argv)
+    deadline = None
+    if args.deadline:
+        import datetime as dt
+
+        hh, mm = (int(v) for v in args.deadline.split(":"))
+        now = dt.datetime.now(dt.UTC)
+        deadline = now.replace(hour=hh, minute=mm, second=0, microsecond=0).timestamp()
     torch.set_num_threads(1)
     budget = QUICK if args.quick else FULL
     for seed in args.seeds:
-        run = load_or_run(args.out, args.method, args.preference, seed, budget)
+        run = load_or_run(args.out, args.method, args.preference, seed, budget,
+                          deadline=deadline)
         flags = [w.success for w in run.walks]
         print(f"{args.preference} {args.method} seed {seed}: {len(run.walks)} walks, "
               f"{run.env_steps} steps, {sum(flags)} successes, "
