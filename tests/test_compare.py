@@ -43,13 +43,14 @@ T, F = True, False
 
 def test_walks_to_competence_by_hand() -> None:
     flags = [F, F, T, F, T, T, T, T, T, T, T, T, T]
-    # walks 1-10 hold 7 successes, walks 2-11 hold 8, walks 3-12 hold 9: c = 2
+    # walks 2-11 hold 8 successes, walks 3-12 hold 9: c = 2
     assert walks_to_competence(flags) == 2
-    assert walks_to_competence([T] * 10) == 0  # competent from the first walk
-    assert walks_to_competence([F] + [T] * 9) == 0  # 9 of walks 1-10
-    assert walks_to_competence([T] * 9) is None  # too few walks to tell
+    assert walks_to_competence([T] * 11) == 1  # competent after its first walk: the best
+    assert walks_to_competence([F, T, F] + [T] * 8) == 1  # 9 of walks 2-11
+    assert walks_to_competence([T] * 10) is None  # too few walks to tell
     assert walks_to_competence([F, F] * 10) is None
     assert not competence_established(flags[:11]) and competence_established(flags[:12])
+    assert not competence_established([T] * 10) and competence_established([T] * 11)
     with pytest.raises(UwlInputError, match="window"):
         walks_to_competence(flags, window=3, needed=4)
 
@@ -153,7 +154,7 @@ def test_compare_quick_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[
             assert isinstance(entry[key], list)
             if not entry.get("skipped"):
                 assert len(entry[key]) == 1
-    assert data["oracle"]["walks_to_competence"] == [0]  # the oracle is never wrong
+    assert data["oracle"]["walks_to_competence"] == [1]  # the oracle is never wrong
     assert data["oracle"]["regret_40"][0] < data["lri"]["regret_40"][0]
     assert (out / "learning_curve.png").stat().st_size > 1000
     assert "| oracle |" in (out / "comparison.md").read_text()

@@ -38,11 +38,13 @@ def bench_vs_sac(steps: int = 2000, seed: int = 0, preference: str = "one-peak"
     """Time ``steps`` steps of uwl (System A-R) and of SAC (SB3 defaults), interleaved."""
     import torch
 
-    from uwl.baselines.sb3 import _require_sb3
-
     if steps < 1:
         raise UwlInputError(f"steps must be at least 1, got {steps}")
-    sb3 = _require_sb3()
+    try:
+        import stable_baselines3 as sb3
+    except ImportError as exc:  # pragma: no cover - depends on the extra
+        raise UwlInputError("uwl bench --vs sac needs stable-baselines3: install uwl's "
+                            "'baselines' extra, pip install -e '.[baselines]'") from exc
     torch.set_num_threads(1)
     turn = min(WALK_STEPS, steps)
     walks = -(-steps // turn)

@@ -4,8 +4,9 @@ A run is a list of walks, each with its number of environment steps, whether it 
 (the top reward step held for the walk's last steps) and its regret, the sum over its steps
 of ``r_max - r(x[k+1])``. From that list:
 
-- :func:`walks_to_competence`: the first walk ``c`` after which 9 of the next 10 succeed
-  (``c = 0``: competent from the first walk; ``None``: never within the run);
+- :func:`walks_to_competence`: the first walk ``c`` (walks count from 1) after which 9 of
+  the next 10 succeed (``None``: never within the run); ``c = 1`` is the best possible, a
+  learner that is competent after its first walk;
 - :func:`steps_to_competence`: the environment steps of walks ``1 .. c``;
 - :func:`regret_over`: the cumulative regret of a range of walks;
 - :func:`window_success`: the success rate per window of walks (the learning curve);
@@ -48,15 +49,16 @@ def _check_window(window: int, needed: int) -> None:
 
 def walks_to_competence(successes: Sequence[bool], window: int = COMPETENCE_WINDOW,
                         needed: int = COMPETENCE_SUCCESSES) -> int | None:
-    """The first walk ``c`` (0 to ``len - window``) after which ``needed`` of the next
+    """The first walk ``c`` (1 to ``len - window``) after which ``needed`` of the next
     ``window`` walks succeed; ``None`` when no such walk is in the run.
 
-    Walks are numbered from 1, so ``c = 0`` means walks 1 to ``window`` already meet the
-    bar, and walks ``c + 1 .. c + window`` are the ones counted.
+    Walks are numbered from 1 and walks ``c + 1 .. c + window`` are the ones counted; the
+    first walk is the earliest one "after which", so ``c >= 1`` for every learner, the
+    oracle included.
     """
     _check_window(window, needed)
     flags = [bool(s) for s in successes]
-    for c in range(0, len(flags) - window + 1):
+    for c in range(1, len(flags) - window + 1):
         if sum(flags[c:c + window]) >= needed:
             return c
     return None
@@ -64,13 +66,15 @@ def walks_to_competence(successes: Sequence[bool], window: int = COMPETENCE_WIND
 
 def competence_established(successes: Sequence[bool], window: int = COMPETENCE_WINDOW,
                            needed: int = COMPETENCE_SUCCESSES) -> bool:
-    """Whether the run's last ``window`` walks meet the bar, so that competence is known.
+    """Whether the run's last ``window`` walks (not counting walk 1) meet the bar, so that
+    competence is known.
 
     Checked after every walk, the first True is the walk ``c + window`` of
     :func:`walks_to_competence`: a trainer may stop there.
     """
     _check_window(window, needed)
-    return len(successes) >= window and sum(bool(s) for s in successes[-window:]) >= needed
+    return (len(successes) > window
+            and sum(bool(s) for s in successes[-window:]) >= needed)
 
 
 def steps_to_competence(walks: Sequence[Walk], window: int = COMPETENCE_WINDOW,
