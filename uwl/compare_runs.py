@@ -56,6 +56,10 @@ every walk rather than every five.
 """
 
 
+PPO_ROLLOUT = 2048
+"""SB3's default rollout for PPO (``n_steps``)."""
+
+
 @dataclass(frozen=True)
 class Budget:
     """How long each method may learn, and the walk every method is measured on."""
@@ -155,7 +159,14 @@ def settings_for(method: str, budget: Budget) -> dict[str, Any]:
                          "slope_starts": budget.slope_starts,
                          "max_walks": budget.walks_for(method)}
     if method in SB3_SETTINGS:
-        s.update(SB3_SETTINGS[method], sb3_steps=budget.sb3_steps)
+        sb3 = SB3_SETTINGS[method]
+        hp = dict(sb3["hyperparameters"])
+        if sb3["algorithm"] == "ppo" and budget.sb3_steps < PPO_ROLLOUT:
+            # a tiny budget (--quick) would still run PPO's whole first rollout
+            hp.setdefault("n_steps", budget.sb3_steps // 2)
+            hp["n_steps"] = min(hp["n_steps"], budget.sb3_steps // 2)
+            hp["batch_size"] = hp["n_steps"] // 2
+        s.update(sb3, hyperparameters=hp, sb3_steps=budget.sb3_steps)
     return s
 
 
@@ -273,7 +284,7 @@ def _run_sb3(run: MethodRun, plant: Plant, starts: list[FloatArray], budget: Bud
     from uwl.baselines.sb3 import train_sb3
     from uwl.gym_env import PlantEnv
 
-    s = SB3_SETTINGS[run.method]
+    s = run.settings
     env = PlantEnv(plant, reward=s["reward"], max_steps=budget.steps, hold=budget.hold,
                    starts=starts)
     late: list[bool] = []

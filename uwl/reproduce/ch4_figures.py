@@ -63,11 +63,11 @@ def plot_secondary(plant: Plant, scores: FloatArray, path: Path, title: str) -> 
     cx, cy = (xs[:-1] + xs[1:]) / 2, (ys[:-1] + ys[1:]) / 2
     reward = np.array([[plant.reward(np.array([x, y])) for y in cy] for x in cx])
     fig = _figure(7.6, 3.4)
-    levels = np.linspace(0.0, 1.0, 11)
+    levels = np.linspace(0.0, 1.0, 21)  # fine steps: rs descends by (1 - ηs) per state
     for k, (data, name) in enumerate([(reward, "reward surface r"),
                                       (scores, f"secondary surface rs: {title}")]):
         ax = fig.add_subplot(1, 2, k + 1)
-        cs = ax.contourf(cx, cy, data.T, levels=levels, cmap="Greys")
+        cs = ax.contourf(cx, cy, data.T, levels=levels, cmap="viridis")
         ax.set_aspect("equal")
         ax.set_title(name, fontsize=8)
         ax.set_xlabel("x (mm)")
