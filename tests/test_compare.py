@@ -79,10 +79,14 @@ def test_ratio_counts_never_at_the_budget() -> None:
     ours = {"walks_to_competence": [2, 4, 3], "walks_run": [50, 50, 50]}
     lri = {"walks_to_competence": [120, None, 200], "walks_run": [130, 2000, 210]}
     got = ratio(lri, ours, "walks_to_competence")
-    assert got is not None
-    assert got["value"] == pytest.approx(200 / 3) and got["at_least"]  # median of 120,200,2000
-    line = describe("walks", got, 50.0, True)
-    assert "≥ 66.67x" in line and "met" in line
+    assert got is not None  # medians 200 (of 120, 200, 2000 counted) and 3: exact
+    assert got["value"] == pytest.approx(200 / 3) and not got["at_least"]
+    assert "66.67x (target ≥ 50x met)" in describe("walks", got, 50.0, True)
+    short = {"walks_to_competence": [120, None, None], "walks_run": [130, 130, 1000]}
+    low = ratio(short, ours, "walks_to_competence")  # 130 could be more: a lower bound
+    assert low is not None and low["at_least"] and low["value"] == pytest.approx(130 / 3)
+    assert "≥ 43.33x" in describe("walks", low, 10.0, True)
+    assert "cannot tell" in describe("walks", low, 50.0, True)
     low = describe("steps", {"value": 4.0}, 10.0, True)
     assert "missed by a factor of 2.50" in low
     reg = describe("regret", {"value": 3.0}, 2.0, False)
@@ -90,6 +94,18 @@ def test_ratio_counts_never_at_the_budget() -> None:
     none = ratio({"walks_to_competence": [None], "walks_run": [9]},
                  {"walks_to_competence": [None], "walks_run": [9]}, "walks_to_competence")
     assert none is not None and none["undetermined"] and math.isclose(none["value"], 1.0)
+    # a never-competent run above the median leaves the median exact
+    exact = ratio({"walks_to_competence": [1, 1, 1], "walks_run": [40, 40, 40]},
+                  {"walks_to_competence": [None, 2, 2], "walks_run": [50, 50, 50]},
+                  "walks_to_competence")
+    assert exact is not None and exact["value"] == 0.5
+    assert not (exact["at_least"] or exact["at_most"] or exact["undetermined"])
+    upper = ratio({"walks_to_competence": [40, 40, 40], "walks_run": [50, 50, 50]},
+                  {"walks_to_competence": [None, None, 2], "walks_run": [9, 9, 9]},
+                  "walks_to_competence")
+    assert upper is not None and upper["at_most"] and upper["value"] == pytest.approx(40 / 9)
+    assert "cannot tell" in describe("walks", {**upper, "value": 60.0}, 50.0, True)
+    assert "missed by a factor of 11.25" in describe("walks", upper, 50.0, True)
 
 
 def test_starts_are_those_of_the_walk_protocol(social: SocialPositioning) -> None:

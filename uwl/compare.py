@@ -157,35 +157,37 @@ def method_summary(runs: list[MethodRun], budget: Budget) -> dict[str, Any]:
     return out
 
 
-def _censored(summary: dict[str, Any], key: str) -> tuple[list[float], bool]:
-    """The per-seed values of ``key``, a never-competent run counted at what it ran (its
-    walks, or its environment steps); and whether any was so counted."""
+def _median_bound(summary: dict[str, Any], key: str) -> tuple[float | None, bool]:
+    """The median over seeds of ``key``, a never-competent run counted at what it ran (its
+    walks, or its environment steps); and whether that median is only a lower bound, which
+    it is when a run so counted could move it (one at or below the median)."""
     values = summary[key]
     ran = summary.get("walks_run" if key == "walks_to_competence" else "env_steps_run")
     if ran is None or len(ran) != len(values):
         ran = [math.inf] * len(values)
-    got = [float(v) if v is not None else float(r) for v, r in zip(values, ran, strict=True)]
-    return got, any(v is None for v in values)
+    capped = [float(v) if v is not None else float(r) for v, r in zip(values, ran, strict=True)]
+    unbounded = [float(v) if v is not None else math.inf for v in values]
+    med = _median(capped)
+    return med, med is not None and _median(unbounded) != med
 
 
 def ratio(baseline: dict[str, Any], ours: dict[str, Any], key: str) -> dict[str, Any] | None:
     """Median ``key`` of ``baseline`` over median ``key`` of ``ours`` (medians over seeds).
 
-    A baseline run that never reached competence counts at what it ran (so the ratio is a
-    lower bound, ``at_least``); a run of ours that never did counts so too (an upper
-    bound, ``at_most``); both: ``undetermined``.
+    A run that never reached competence counts at what it ran. Where such a run could move
+    the baseline's median, the ratio is a lower bound (``at_least``); where one could move
+    ours, an upper bound (``at_most``); both: ``undetermined``.
     """
     if not baseline.get(key) or not ours.get(key):
         return None
-    b, b_cens = _censored(baseline, key)
-    o, o_cens = _censored(ours, key)
-    mb, mo = _median(b), _median(o)
+    mb, b_low = _median_bound(baseline, key)
+    mo, o_low = _median_bound(ours, key)
     if mb is None or mo is None:
         return None
     value = math.inf if mo == 0 else mb / mo
     return {"value": value, "baseline_median": mb, "uwl_median": mo,
-            "at_least": b_cens and not o_cens, "at_most": o_cens and not b_cens,
-            "undetermined": b_cens and o_cens}
+            "at_least": b_low and not o_low, "at_most": o_low and not b_low,
+            "undetermined": b_low and o_low}
 
 
 def ratios(summaries: dict[str, dict[str, Any]], budget: Budget) -> dict[str, Any]:
@@ -367,10 +369,14 @@ def describe(what: str, got: dict[str, Any], target: float, at_least: bool) -> s
     bound = ("≥ " if got.get("at_least") else "≤ " if got.get("at_most") else
              "undetermined, " if got.get("undetermined") else "")
     met = value >= target if at_least else value <= target
-    if got.get("at_most") and at_least:
-        met = False
+    # a bound decides only on one side of the target
+    unknown = (at_least and ((got.get("at_most") and met) or (got.get("at_least") and not met))
+               ) or bool(got.get("undetermined"))
     if got.get("undetermined"):
-        verdict = "both never competent within their budgets"
+        verdict = "undetermined: neither became competent often enough within its budget"
+    elif unknown:
+        verdict = (f"cannot tell against the target {'≥' if at_least else '≤'} {target:g}x: "
+                   "the value is only a bound on that side")
     elif met:
         verdict = f"target {'≥' if at_least else '≤'} {target:g}x met"
     else:

@@ -67,7 +67,11 @@ def _targets(pref: str, result: dict[str, Any]) -> list[str]:
     if reg:
         verdict = describe("", {"value": reg["after_walk_5"]}, TARGETS["regret_vs_oracle"],
                            False).split("(", 1)[1].rstrip(")")
-        per = ", ".join(f"{v:.2f}" for v in reg["per_seed_after_walk_5"])
+        seeds = sorted(reg["per_seed_after_walk_5"])
+        mid = seeds[len(seeds) // 2] if len(seeds) % 2 else \
+            (seeds[len(seeds) // 2 - 1] + seeds[len(seeds) // 2]) / 2
+        per = ", ".join(f"{v:.2f}" for v in reg["per_seed_after_walk_5"]) + \
+            f"; median {mid:.2f}"
         out.append(f"| {pref} | regret over walks {REGRET_FROM}-40, uwl / oracle | "
                    f"{reg['after_walk_5']:.2f}x (per seed: {per}) | ≤ "
                    f"{TARGETS['regret_vs_oracle']:g}x | {verdict} |")
@@ -142,6 +146,15 @@ def _ch4_section(ch4: dict[str, Any] | None, figures: list[str]) -> list[str]:
                     f"{e['mean_steps_first_walks']['mean']:.0f} | "
                     f"{e['mean_steps_last_walks']['mean']:.1f} |")
     best = ch4["best_distance_by_convergence"]
+    bd = ch4["by_distance"]
+    d2, d0 = bd["2"], bd["0"]
+    shorter = d2["mean_steps_last_walks"]["mean"] < d0["mean_steps_last_walks"]["mean"]
+    wider = d2["secondary_coverage"]["mean"] > d0["secondary_coverage"]["mean"] + 0.01
+    effects = (f"with D = 2 the last walks take {d2['mean_steps_last_walks']['mean']:.1f} steps "
+               f"against {d0['mean_steps_last_walks']['mean']:.1f} with D = 0 "
+               f"({'shorter' if shorter else 'not shorter'}), and the secondary surface covers "
+               f"{d2['secondary_coverage']['mean']:.0%} of the states against "
+               f"{d0['secondary_coverage']['mean']:.0%} ({'wider' if wider else 'no wider'})")
     text = [
         f"`uwl reproduce ch4-rl --seeds {len(ch4['seeds'])}`: Ch. 4's own protocol, the "
         f"robot as a position counter on the 30 x 30 states, {ch4['slope_starts']} slope "
@@ -149,9 +162,10 @@ def _ch4_section(ch4: dict[str, Any] | None, figures: list[str]) -> list[str]:
         f"{ch4['walks']} walks, for each neighbour distance D.", "", *rows, "",
         f"The convergence measure of Fig. 4-5 is highest at D = {best}; the thesis reports "
         "D = 2." + ("" if best == 2 else " This is not reproduced: in our runs neighbour "
-                    "learning spreads rewarded actions to states whose own best action "
-                    "differs, which keeps their probabilities spread, while it does shorten "
-                    "the walks and widen the secondary surface (the last columns)."), ""]
+                    "learning spreads a rewarded action to states whose own best action "
+                    "differs, which keeps their probabilities spread.") + f" Besides, {effects}. "
+        "Fig. 4-9's claim that without neighbour learning the surface is \"much less "
+        "developed\" is to be judged from the two surfaces below.", ""]
     for f in figures:
         text.append(f"![{Path(f).stem}]({f})")
     return text
@@ -183,9 +197,12 @@ def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, li
         lines += _targets(pref, result)
     lines += [
         "",
-        "Ratios are of medians over seeds. A run that never became competent counts at what "
-        "it ran (its walks or its steps), so a ratio marked ≥ is a lower bound: the "
-        "baseline would need at least that many times uwl's walks or steps.",
+        "Walks and steps: ratios of medians over seeds. A run that never became competent "
+        "counts at what it ran (its walks or its steps); where such a run could move a "
+        "median, the ratio is a bound, marked ≥ (the baseline would need at least that "
+        "many times uwl's walks or steps) or ≤ (uwl's own median is the uncertain one). "
+        "Regret: the ratio of the sums over seeds, which the same seeds and starts make a "
+        "paired comparison; the per-seed ratios and their median are given beside it.",
         "",
         "## What was run",
         "",
@@ -244,6 +261,17 @@ def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, li
             if m in r:
                 lines.append(f"| {LABELS[m]} | {_fmt_ratio(r[m]['walks'])} | "
                              f"{_fmt_ratio(r[m]['steps'])} |")
+        ours = result.get("uwl-AR", {})
+        for seed, c, regret in zip(ours.get("seeds", []), ours.get("walks_to_competence", []),
+                                   ours.get("regret_after_5", []), strict=False):
+            if c is None and regret is not None:
+                walks = b.regret_walks - min(REGRET_FROM, b.regret_walks) + 1
+                mean_r = 1.0 - regret / (walks * b.steps)
+                lines += ["", f"uwl never became competent on seed {seed}: over walks "
+                          f"{min(REGRET_FROM, b.regret_walks)}-{b.regret_walks} its mean reward "
+                          f"was {mean_r:.3f}, so it settled below the top step (a local "
+                          "minimum near the peak, as 6.1.2 reports for System A) rather than "
+                          "wandering."]
         lines += ["", f"![{pref} learning curves]({FIGURES / (pref + '.png')})", ""]
     missing = [line for pref, result in results.items()
                for line in _missing(pref, result, wanted[pref], b)]
