@@ -109,6 +109,15 @@ def _missing(pref: str, result: dict[str, Any], wanted: dict[str, list[int]],
     return out
 
 
+def _oracle_mean(result: dict[str, Any], seed: int, budget: Budget) -> float:
+    orc = result.get("oracle", {})
+    for s, regret in zip(orc.get("seeds", []), orc.get("regret_after_5", []), strict=False):
+        if s == seed and regret is not None:
+            walks = budget.regret_walks - min(REGRET_FROM, budget.regret_walks) + 1
+            return 1.0 - float(regret) / (walks * budget.steps)
+    return math.nan
+
+
 def _bench_section(bench: dict[str, Any] | None) -> list[str]:
     if bench is None:
         return ["No `uwl bench --vs sac` output was given."]
@@ -269,9 +278,8 @@ def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, li
                 mean_r = 1.0 - regret / (walks * b.steps)
                 lines += ["", f"uwl never became competent on seed {seed}: over walks "
                           f"{min(REGRET_FROM, b.regret_walks)}-{b.regret_walks} its mean reward "
-                          f"was {mean_r:.3f}, so it settled below the top step (a local "
-                          "minimum near the peak, as 6.1.2 reports for System A) rather than "
-                          "wandering."]
+                          f"was {mean_r:.3f} (the top step is 1), against the oracle's "
+                          f"{_oracle_mean(result, seed, b):.3f} on the same starts."]
         lines += ["", f"![{pref} learning curves]({FIGURES / (pref + '.png')})", ""]
     missing = [line for pref, result in results.items()
                for line in _missing(pref, result, wanted[pref], b)]
