@@ -189,3 +189,15 @@ def test_comparison_doc_quick(tmp_path: Path) -> None:
     assert (docs / "figures" / "comparison" / "corridor.png").is_file()
     data = json.loads((docs / "comparison.json").read_text())
     assert set(data["preferences"]) == {"one-peak", "corridor"}
+
+
+def test_compare_without_stable_baselines3(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+                                           ) -> None:
+    import uwl.compare as cmp
+
+    monkeypatch.setattr(cmp, "sb3_available", lambda: False)
+    result = cmp.compare("one-peak", [0], tmp_path, quick=True, figures=False,
+                         methods=["oracle", "sac", "ppo"])
+    assert result["sac"]["skipped"] and result["ppo"]["skipped"]
+    assert result["oracle"]["walks_to_competence"] == [1]
+    assert "stable-baselines3 is not installed" in result["meta"]["notes"][0]
