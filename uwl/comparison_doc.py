@@ -147,11 +147,14 @@ def _ch4_section(ch4: dict[str, Any] | None, figures: list[str]) -> list[str]:
     if ch4 is None:
         return ["No `uwl reproduce ch4-rl` summary was given."]
     rows = ["| D | convergence (mean over seeds ± sd) | spread over states | secondary "
-            "surface covers | steps per walk, first 100 | last 100 |", "|---|---|---|---|---|---|"]
+            "surface covers | its mean on the flat area | steps per walk, first 100 | "
+            "last 100 |", "|---|---|---|---|---|---|---|"]
     for d, e in sorted(ch4["by_distance"].items()):
+        flat = e.get("secondary_mean_flat", {}).get("mean")
         rows.append(f"| {d} | {e['convergence']['mean']:.3f} ± {e['convergence']['std']:.3f} | "
                     f"{e['convergence_spread_over_states']['mean']:.3f} | "
                     f"{e['secondary_coverage']['mean']:.0%} | "
+                    f"{'-' if flat is None else f'{flat:.3f}'} | "
                     f"{e['mean_steps_first_walks']['mean']:.0f} | "
                     f"{e['mean_steps_last_walks']['mean']:.1f} |")
     best = ch4["best_distance_by_convergence"]
@@ -164,6 +167,11 @@ def _ch4_section(ch4: dict[str, Any] | None, figures: list[str]) -> list[str]:
                f"({'shorter' if shorter else 'not shorter'}), and the secondary surface covers "
                f"{d2['secondary_coverage']['mean']:.0%} of the states against "
                f"{d0['secondary_coverage']['mean']:.0%} ({'wider' if wider else 'no wider'})")
+    if "secondary_mean_flat" in d2 and "secondary_mean_flat" in d0:
+        m2, m0 = d2["secondary_mean_flat"]["mean"], d0["secondary_mean_flat"]["mean"]
+        effects += (f" and stands {'higher' if m2 > m0 else 'no higher'} on the flat area "
+                    f"({m2:.3f} against {m0:.3f}: {'more' if m2 > m0 else 'not more'} "
+                    "developed, as Fig. 4-8 and 4-9 say)")
     text = [
         f"`uwl reproduce ch4-rl --seeds {len(ch4['seeds'])}`: Ch. 4's own protocol, the "
         f"robot as a position counter on the 30 x 30 states, {ch4['slope_starts']} slope "
@@ -172,9 +180,8 @@ def _ch4_section(ch4: dict[str, Any] | None, figures: list[str]) -> list[str]:
         f"The convergence measure of Fig. 4-5 is highest at D = {best}; the thesis reports "
         "D = 2." + ("" if best == 2 else " This is not reproduced: in our runs neighbour "
                     "learning spreads a rewarded action to states whose own best action "
-                    "differs, which keeps their probabilities spread.") + f" Besides, {effects}. "
-        "Fig. 4-9's claim that without neighbour learning the surface is \"much less "
-        "developed\" is to be judged from the two surfaces below.", ""]
+                    "differs, which keeps their probabilities spread.")
+        + f" Besides, {effects}.", ""]
     for f in figures:
         text.append(f"![{Path(f).stem}]({f})")
     return text

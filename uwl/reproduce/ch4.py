@@ -9,7 +9,8 @@ is run for the neighbour distances ``D = 0 .. 4`` (4-12) on every seed, and repo
   after 2000 walks, for each ``D`` (mean and standard deviation over the seeds, and the
   spread over the states);
 - Fig. 4-8 and 4-9: the secondary scoring surface after 2000 walks with neighbour learning
-  (``D = 2``) and without (``D = 0``), and how much of the map it covers;
+  (``D = 2``) and without (``D = 0``), how much of the map it covers and how high it
+  stands on the flat area (its mean there: a more developed surface stands higher);
 - the walk lengths, early and late.
 
 Writes ``OUT/seed-S/ch4.json`` per seed, ``OUT/fig4-5_convergence.png``,
@@ -75,10 +76,12 @@ def _seed_result(seed: int, quick: bool) -> dict[str, Any]:
     for d in DISTANCES:
         lri, lengths = run_lri(plant, d, seed, walks, steps)
         scores = lri.surface.scores[lri.allowed]
+        flat = lri.surface.scores[lri.allowed & (lri.grid_rewards() == 0)]
         entry: dict[str, Any] = {
             "convergence": lri.convergence(),
             "convergence_spread_over_states": lri.convergence_spread(),
             "secondary_coverage": float(np.mean(scores > 0)),
+            "secondary_mean_flat": float(np.mean(flat)) if flat.size else 0.0,
             "mean_steps_first_walks": float(np.mean(lengths[:late])),
             "mean_steps_last_walks": float(np.mean(lengths[-late:])),
             "goal_reached": float(np.mean(np.array(lengths) < steps)),
@@ -117,7 +120,7 @@ def ch4_rl(options: ReproduceOptions) -> dict[str, Any]:
         rows = [r["distances"][str(d)] for r in results]
         per_d[str(d)] = {key: _stats([row[key] for row in rows]) for key in
                          ("convergence", "convergence_spread_over_states",
-                          "secondary_coverage", "mean_steps_first_walks",
+                          "secondary_coverage", "secondary_mean_flat", "mean_steps_first_walks",
                           "mean_steps_last_walks", "goal_reached")}
     best = max(DISTANCES, key=lambda d: per_d[str(d)]["convergence"]["mean"])
     walks = results[0]["walks"]
@@ -145,8 +148,10 @@ def ch4_rl(options: ReproduceOptions) -> dict[str, Any]:
         "convergence (mean max_a P over states, Fig. 4-5): " + ", ".join(
             f"D={d}: {c[d]['mean']:.3f}±{c[d]['std']:.3f}" for d in DISTANCES),
         f"highest convergence at D = {best} (the thesis reports D = 2)",
-        "secondary surface covers {:.0%} of the states with D = 2, {:.0%} with D = 0".format(
-            per_d["2"]["secondary_coverage"]["mean"], per_d["0"]["secondary_coverage"]["mean"]),
+        "secondary surface covers {:.0%} of the states with D = 2, {:.0%} with D = 0; its "
+        "mean on the flat area is {:.3f} and {:.3f}".format(
+            per_d["2"]["secondary_coverage"]["mean"], per_d["0"]["secondary_coverage"]["mean"],
+            per_d["2"]["secondary_mean_flat"]["mean"], per_d["0"]["secondary_mean_flat"]["mean"]),
         "mean steps per walk over the last {} walks: D=2 {:.1f}, D=0 {:.1f}".format(
             min(LATE_WALKS, walks), per_d["2"]["mean_steps_last_walks"]["mean"],
             per_d["0"]["mean_steps_last_walks"]["mean"]),
