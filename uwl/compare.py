@@ -204,11 +204,12 @@ def ratios(summaries: dict[str, dict[str, Any]], budget: Budget) -> dict[str, An
     orc = summaries.get("oracle")
     if orc and orc.get("seeds"):
         first = min(REGRET_FROM, budget.regret_walks)
-        pairs = [(u, o) for u, o in zip(ours["regret_after_5"], orc["regret_after_5"],
-                                        strict=False)
-                 if u is not None and o is not None and o > 0]
-        full = [(u, o) for u, o in zip(ours["regret_40"], orc["regret_40"], strict=False)
-                if u is not None and o is not None and o > 0]
+        def paired(key: str) -> list[tuple[float, float]]:  # the same seed, the same starts
+            theirs = dict(zip(orc["seeds"], orc[key], strict=True))
+            return [(u, theirs[s]) for s, u in zip(ours["seeds"], ours[key], strict=True)
+                    if u is not None and theirs.get(s) is not None and theirs[s] > 0]
+
+        pairs, full = paired("regret_after_5"), paired("regret_40")
         if pairs:
             out["regret_vs_oracle"] = {
                 "after_walk_5": sum(u for u, _ in pairs) / sum(o for _, o in pairs),

@@ -344,6 +344,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="seeds 0..N-1 for SAC and PPO, loaded from the cache (default 3)")
     parser.add_argument("--run-sb3", action="store_true",
                         help="run the SB3 seeds the cache lacks (long)")
+    parser.add_argument("--cached-only", action="store_true",
+                        help="uwl, LRI and the oracle too: only the seeds the cache holds")
     parser.add_argument("--runs", type=Path, default=Path("runs/compare"))
     parser.add_argument("--docs", type=Path, default=Path("docs"))
     parser.add_argument("--bench", type=Path, default=None, help="uwl bench --vs sac --out JSON")
@@ -363,7 +365,12 @@ def main(argv: list[str] | None = None) -> int:
         sb3 = list(range(args.sb3_seeds))
         by_method = {m: (sb3 if args.run_sb3 else _cached_seeds(folder, m, sb3))
                      for m in SB3_SETTINGS}
+        if args.cached_only:
+            by_method.update({m: _cached_seeds(folder, m, seeds) for m in ALL_METHODS
+                              if m not in SB3_SETTINGS})
         wanted[pref] = {m: sb3 for m in SB3_SETTINGS}
+        if args.cached_only:
+            wanted[pref].update({m: seeds for m in ALL_METHODS if m not in SB3_SETTINGS})
         results[pref] = compare(pref, seeds, folder, quick=args.quick, jobs=args.jobs,
                                 seeds_by_method=by_method)
         shutil.copyfile(folder / "learning_curve.png", figures / f"{pref}.png")
