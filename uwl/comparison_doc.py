@@ -189,7 +189,8 @@ def _ch4_section(ch4: dict[str, Any] | None, figures: list[str]) -> list[str]:
 
 def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, list[int]]],
               docs: Path, bench: dict[str, Any] | None, ch4: dict[str, Any] | None,
-              ch4_figures: list[str], budget: Budget = FULL) -> Path:
+              ch4_figures: list[str], budget: Budget = FULL, seeds: int = 3,
+              sb3_seeds: int = 3) -> Path:
     """Write ``docs/comparison.md`` from the comparison results of each preference."""
     b = budget
     lri = LriConfig()
@@ -318,15 +319,17 @@ def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, li
               "",
               "## Regenerating this page", "",
               "```bash",
-              "# the long SB3 runs, one process per method (each caches runs/compare/PREF/runs/)",
-              "python -m uwl.compare_runs runs/compare/one-peak one-peak sac 0 1 2",
-              "# ... likewise sac-tuned, ppo, ppo-tuned, and for corridor",
-              "uwl compare one-peak --seeds 3 --out runs/compare/one-peak",
-              "uwl compare corridor --seeds 3 --out runs/compare/corridor",
-              "uwl bench --vs sac --steps 2000 --out runs/bench-vs-sac.json",
-              "uwl reproduce ch4-rl --seeds 10 --out runs/reproduce/ch4-rl",
-              "python -m uwl.comparison_doc --bench runs/bench-vs-sac.json "
-              "--ch4 runs/reproduce/ch4-rl",
+              "# every run, cached under runs/compare/PREF/runs/ (SAC's take hours on a",
+              "# shared machine; python -m uwl.compare_runs OUT PREF METHOD SEED ... runs one",
+              "# method in a process of its own, --deadline HH:MM cuts an SB3 run short)",
+              f"uwl compare one-peak --seeds {seeds} --out runs/compare/one-peak",
+              f"uwl compare corridor --seeds {seeds} --out runs/compare/corridor",
+              f"uwl bench --vs sac --steps {bench['steps_each'] if bench else 2000} "
+              "--out runs/bench-vs-sac.json",
+              f"uwl reproduce ch4-rl --seeds {len(ch4['seeds']) if ch4 else 6} "
+              "--out runs/reproduce/ch4-rl",
+              f"python -m uwl.comparison_doc --seeds {seeds} --sb3-seeds {sb3_seeds} "
+              "--bench runs/bench-vs-sac.json --ch4 runs/reproduce/ch4-rl",
               "```", ""]
     path = docs / "comparison.md"
     path.write_text("\n".join(lines))
@@ -392,7 +395,7 @@ def main(argv: list[str] | None = None) -> int:
                                                    if k != "headline"}}
     (args.docs / "comparison.json").write_text(json.dumps(compact, indent=1) + "\n")
     path = write_doc(results, wanted, args.docs, bench, ch4, ch4_figures,
-                     QUICK if args.quick else FULL)
+                     QUICK if args.quick else FULL, args.seeds, args.sb3_seeds)
     print(f"wrote {path}")
     return 0
 
