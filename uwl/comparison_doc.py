@@ -292,6 +292,10 @@ def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, li
     missing = [line for pref, result in results.items()
                for line in _missing(pref, result, wanted[pref], b)]
     lines += ["## What did not finish", ""]
+    if missing:
+        lines += ["The runs shared a 2-core machine with other work, so each got a small share "
+                  "of a core and SAC's steps cost tens of milliseconds; these planned runs did "
+                  "not fit in the time there was. Ratios above use the seeds that ran.", ""]
     lines += missing or ["Every planned run finished."]
     lines += ["", "## Compute per step, side by side: `uwl bench --vs sac`", "",
               *_bench_section(bench), "",
