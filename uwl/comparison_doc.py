@@ -317,6 +317,10 @@ def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, li
               "- LRI needs the reward level r as well as ΔR, for the secondary surface (4-6, "
               "4-9); it takes the plant's reward function.",
               "- The oracle's \"nearest top-step point\" is nearest in steps at the limit.",
+              "- \"The first walk after which 9 of the next 10 succeed\" counts from walk 1: "
+              "the best possible is walk 1 (400 steps), which the oracle scores; a learner "
+              "whose walks 1-10 already hold 9 successes is still at 1, not 0, so that the "
+              "ratios stay finite.",
               "- Competence needs 10 walks after it, so uwl and the oracle run 50 walks; "
               "regret is over the first 40 walks for every method, so no run stops before "
               "walk 40.",
