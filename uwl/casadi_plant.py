@@ -22,9 +22,9 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
-from uwl.checks import FloatArray, as_vector
+from uwl.checks import FloatArray
 from uwl.errors import UwlInputError
-from uwl.linear_plant import distance_reward
+from uwl.linear_plant import distance_reward, distance_reward_terms
 from uwl.plant import Plant
 
 Integrator = Literal["rk4", "euler"]
@@ -120,12 +120,7 @@ class CasadiPlant(Plant):
                                        {"x": us, "p": ca.vertcat(xs, dxs), "g": residual},
                                        {"abstol": newton_tolerance, "error_on_fail": False,
                                         "max_iter": 50})
-        self.reward_weights = (np.ones(self.n) if reward_weights is None else
-                               as_vector("reward_weights", reward_weights, self.n))
-        if np.any(self.reward_weights < 0) or self.reward_weights.sum() <= 0:
-            raise UwlInputError(f"reward_weights must be >= 0 with a positive sum, got "
-                                f"{self.reward_weights.tolist()}")
-        self.goal = np.zeros(self.n) if goal is None else as_vector("goal", goal, self.n)
+        self.reward_weights, self.goal = distance_reward_terms(self.n, reward_weights, goal)
         self._reward = reward
 
     def g(self, y: FloatArray, x: FloatArray) -> FloatArray:

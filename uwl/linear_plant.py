@@ -29,6 +29,18 @@ from uwl.plant import Plant
 RewardFunction = Callable[[FloatArray], float]
 
 
+def distance_reward_terms(n: int, reward_weights: ArrayLike | None, goal: ArrayLike | None
+                          ) -> tuple[FloatArray, FloatArray]:
+    """The weights ``w`` (ones unless given) and goal ``x*`` (the origin unless given) of
+    :func:`distance_reward`, checked: ``w >= 0`` with a positive sum."""
+    weights = np.ones(n) if reward_weights is None else as_vector("reward_weights",
+                                                                   reward_weights, n)
+    if np.any(weights < 0) or weights.sum() <= 0:
+        raise UwlInputError(f"reward_weights must be >= 0 with a positive sum, got "
+                            f"{weights.tolist()}")
+    return weights, np.zeros(n) if goal is None else as_vector("goal", goal, n)
+
+
 def distance_reward(weights: FloatArray, goal: FloatArray, x: FloatArray) -> float:
     """``1 - sqrt(Σ w_i (x_i - x*_i)² / Σ w_i)``, clipped at 0: the form of (8-10)."""
     d = np.asarray(x, dtype=np.float64) - goal
@@ -85,12 +97,7 @@ class LinearPlant(Plant):
         self.B_d: FloatArray = B_d
         self._drift = A_d - np.eye(self.n)
         self._B_pinv: FloatArray = np.asarray(np.linalg.pinv(B_d), dtype=np.float64)
-        self.reward_weights = (np.ones(self.n) if reward_weights is None else
-                               as_vector("reward_weights", reward_weights, self.n))
-        if np.any(self.reward_weights < 0) or self.reward_weights.sum() <= 0:
-            raise UwlInputError(f"reward_weights must be >= 0 with a positive sum, got "
-                                f"{self.reward_weights.tolist()}")
-        self.goal = np.zeros(self.n) if goal is None else as_vector("goal", goal, self.n)
+        self.reward_weights, self.goal = distance_reward_terms(self.n, reward_weights, goal)
         self._reward = reward
 
     def g(self, y: FloatArray, x: FloatArray) -> FloatArray:
