@@ -106,6 +106,8 @@ class Preference:
     def level(self, x: ArrayLike) -> np.ndarray:
         """The reward level, 0 to ``steps - 1``, of one state (2,) or many (..., 2)."""
         pts = np.asarray(x, dtype=np.float64)
+        if pts.shape == (2,):  # one state, every step: plain floats cost a tenth of arrays
+            return np.asarray(self._level_one(float(pts[0]), float(pts[1])))
         top = self.steps - 1
         best = np.zeros(pts.shape[:-1], dtype=np.int64)
         for peak in self.peaks:
@@ -119,6 +121,28 @@ class Preference:
                 lvl = np.where(d < 1.0, np.clip(ring, 1, rings), 0)
             lvl = np.where(d < p, top, lvl)
             best = np.maximum(best, lvl)
+        return best
+
+    def _level_one(self, x: float, y: float) -> int:
+        # the same arithmetic as the array path above, for one state
+        top = self.steps - 1
+        best = 0
+        for peak in self.peaks:
+            dx, dy = x - peak.center[0], y - peak.center[1]
+            a = math.radians(peak.angle_deg)
+            c, s = math.cos(a), math.sin(a)
+            u = c * dx + s * dy
+            v = -s * dx + c * dy
+            d = math.sqrt((u / peak.radius[0]) ** 2 + (v / peak.radius[1]) ** 2)
+            p = peak.plateau if peak.plateau is not None else 1.0 / top
+            lvl = 0
+            if top > 1 and d < 1.0:
+                rings = self.steps - 2
+                ring = math.floor((1.0 - d) / (1.0 - p) * rings) + 1 if p < 1 else 0
+                lvl = min(max(ring, 1), rings)
+            if d < p:
+                lvl = top
+            best = max(best, lvl)
         return best
 
     def reward(self, x: ArrayLike) -> Any:

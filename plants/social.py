@@ -10,7 +10,8 @@ Control
     the output limit", which fixes the limit at 500 mm per step.
 Dynamics
     Ideal kinematics, ``p[k+1] = p[k] + y[k]`` (5-5): the robot does what it is told. At the
-    edge of the allowed region the robot stops at the wall.
+    edge of the allowed region the robot stops at the wall; at a wall inside the map (the
+    corridor's midline) it stops ``WALL_CLEARANCE_MM`` short of it.
 Reward
     A :class:`~plants.preference.Preference`, quantised into reward steps.
 Inverse model
@@ -34,6 +35,8 @@ SPEED_LIMIT_MM_S = 500.0
 TIME_STEP_S = 1.0
 MAP_HALF_WIDTH_MM = 1500.0
 MEMORY_RESOLUTION = 60  # 60 x 60 cells of 50 mm (5.2)
+WALL_CLEARANCE_MM = 1.0
+"""How far short of a wall inside the map the robot stops (not in the thesis)."""
 
 
 class SocialPositioning(Plant):
@@ -60,7 +63,13 @@ class SocialPositioning(Plant):
         super().__init__([-map_mm, -map_mm], [map_mm, map_mm], [limit_mm, limit_mm])
         self.preference = pref
         self.dt = float(dt)
-        self._region = pref.region.clip(self.state_low, self.state_high)
+        lo, hi = pref.region.clip(self.state_low, self.state_high)
+        # A wall inside the map stops the robot just short of it, so that the robot at the
+        # wall lies in a memory cell of its own region: on a wall along a cell edge (the
+        # corridor's y = 0) it would otherwise share the other region's cell, and targets.
+        inner_lo, inner_hi = lo > self.state_low, hi < self.state_high
+        self._region = (np.where(inner_lo, lo + WALL_CLEARANCE_MM, lo),
+                        np.where(inner_hi, hi - WALL_CLEARANCE_MM, hi))
 
     def g(self, y: FloatArray, x: FloatArray) -> FloatArray:
         """p[k+1] - p[k] = y (5-5)."""

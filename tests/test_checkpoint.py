@@ -105,7 +105,7 @@ def test_file_is_a_pickle_free_npz(social: SocialPositioning, tmp_path: Path, dr
     assert {"net_W1", "net_b1", "net_W2", "net_b2", "mem_cells", "window_states"} <= set(arrays)
     assert all(a.dtype != object for a in arrays.values())
     meta, _ = read_checkpoint(path)
-    assert meta["step"] == 5 and meta["format"] == 1
+    assert meta["step"] == 5 and meta["format"] == 2
 
 
 def test_saving_leaves_no_temporary_files(social: SocialPositioning, tmp_path: Path) -> None:

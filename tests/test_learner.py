@@ -354,7 +354,8 @@ def test_replace_ties_reaches_the_memory(social: SocialPositioning) -> None:
     m = learner.observe([-540.0, 610.0], [-100.0, 0.0], [-640.0, 610.0], 0.3)
     assert [(u.rule, u.old_target, u.new_target) for u in m.updates] == \
         [("8-6", (-350.0, 0.0), (-100.0, 0.0))]
-    assert not Learner(social).memory.replace_ties
+    assert Learner(social).memory.replace_ties  # uwl's default
+    assert not Learner(social, LearnerConfig.faithful()).memory.replace_ties
 
 
 def test_quiet_counts_steps_without_feedback(social: SocialPositioning) -> None:
@@ -367,7 +368,7 @@ def test_quiet_counts_steps_without_feedback(social: SocialPositioning) -> None:
 
 
 def test_exploration_after_quiet_steps(social: SocialPositioning) -> None:
-    cfg = LearnerConfig(exploration=0.2, exploration_after=2)
+    cfg = LearnerConfig(exploration=0.2, exploration_after=2, probe="random")
     learner = Learner(social, cfg, seed=3)
     x = np.array([1000.0, -1000.0])  # the flat area: ΔR = 0
     for _ in range(2):  # quiet 0, then 1: no exploration yet
@@ -411,11 +412,55 @@ def test_default_config_probes_after_quiet_steps(social: SocialPositioning) -> N
     assert np.array_equal(learner.act(x), learner.output([x])[0])   # not quiet long enough
     learner.observe(x, [0.0, 0.0], x, 0.0)
     probe = learner.act(x)
-    assert not np.array_equal(probe, learner.output([x])[0])        # now it probes
-    assert np.all(np.abs(probe) <= social.control_limit)
-    # a probe that finds nothing better doubles the wait before the next one (backoff 2)
+    # the default probe: 0.3 K = 150 mm along the first axis, in place of the output
+    assert np.array_equal(probe, [150.0, 0.0])
     learner.observe(x, probe, x, 0.0)
-    assert learner.probe_wait == 2 * wait
+    assert learner.probe_wait(x) == wait  # one direction of four tried: no longer wait yet
+
+
+def test_axis_probes_take_turns_and_back_off_per_cell(social: SocialPositioning) -> None:
+    # wait 2 quiet steps, then try +x, -x, +y, -y (0.2 K = 100 mm); when all four found
+    # nothing better, the wait in that cell doubles; elsewhere it does not
+    cfg = LearnerConfig(exploration=0.2, exploration_after=2, probe="axes")
+    learner = Learner(social, cfg, seed=0)
+    x = np.array([1000.0, -1000.0])  # the flat area: ΔR = 0
+    probes = []
+    for _ in range(4):
+        for _ in range(2):
+            learner.act(x)
+            learner.observe(x, [0.0, 0.0], x, 0.0)
+        probes.append(learner.act(x).tolist())
+        learner.observe(x, [0.0, 0.0], x, 0.0)
+    assert probes == [[100.0, 0.0], [-100.0, 0.0], [0.0, 100.0], [0.0, -100.0]]
+    assert learner.probe_wait(x) == 4 and learner.probe_wait([-1000.0, 1000.0]) == 2
+    # a probe that finds better resets that cell's wait and keeps its direction
+    for _ in range(4):
+        learner.act(x)
+        learner.observe(x, [0.0, 0.0], x, 0.0)
+    assert learner.act(x).tolist() == [100.0, 0.0]
+    learner.observe(x, [100.0, 0.0], np.array([1100.0, -1000.0]), 0.1)
+    assert learner.probe_wait(x) == 2
+    for _ in range(2):
+        learner.act(x)
+        learner.observe(x, [0.0, 0.0], x, 0.0)
+    assert learner.act(x).tolist() == [100.0, 0.0]
+
+
+def test_probe_state_survives_a_checkpoint(social: SocialPositioning, tmp_path) -> None:
+    cfg = LearnerConfig(exploration=0.2, exploration_after=1)
+    learner = Learner(social, cfg, seed=0)
+    x = np.array([1000.0, -1000.0])
+    for _ in range(9):
+        learner.observe(x, learner.act(x), x, 0.0)
+    learner.act(x)
+    learner.save(tmp_path / "l.npz")
+    twin = Learner.load(tmp_path / "l.npz", social)
+    assert twin.probe_fails == learner.probe_fails and twin.probe_turn == learner.probe_turn
+    for _ in range(12):
+        a, b = learner.act(x), twin.act(x)
+        assert np.array_equal(a, b)
+        learner.observe(x, a, x, 0.0)
+        twin.observe(x, b, x, 0.0)
 
 
 def test_bad_state_does_not_draw_exploration(social: SocialPositioning,

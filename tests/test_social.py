@@ -54,14 +54,18 @@ def test_reward_is_the_preference(social: SocialPositioning) -> None:
 def test_corridor_regions() -> None:
     upper = SocialPositioning("corridor")
     low, high = upper.bounds()
-    assert np.array_equal(low, [-1500.0, 0.0]) and np.array_equal(high, [1500.0, 1500.0])
+    # the midline wall stops the robot 1 mm short of it; the map's edges are walls as they are
+    assert np.array_equal(low, [-1500.0, 1.0]) and np.array_equal(high, [1500.0, 1500.0])
     x, wall = upper.step([0.0, 100.0], [0.0, -300.0])
-    assert np.array_equal(x, [0.0, 0.0]) and wall
+    assert np.array_equal(x, [0.0, 1.0]) and wall
     lower = SocialPositioning("corridor-lower")
     low, high = lower.bounds()
-    assert np.array_equal(low, [-1500.0, -1500.0]) and np.array_equal(high, [1500.0, 0.0])
+    assert np.array_equal(low, [-1500.0, -1500.0]) and np.array_equal(high, [1500.0, -1.0])
     x, wall = lower.step([0.0, -100.0], [0.0, 300.0])
-    assert np.array_equal(x, [0.0, 0.0]) and wall
+    assert np.array_equal(x, [0.0, -1.0]) and wall
+    # so each half's robot at the wall is in a memory cell of its own half (50 mm cells)
+    memory = Learner(lower).memory
+    assert memory.cell(x)[1] == 29 and memory.cell(np.array([0.0, 1.0]))[1] == 30
     # the state box, and so the memory, still covers the whole map
     assert np.array_equal(lower.state_high, [1500.0, 1500.0])
 
@@ -81,9 +85,9 @@ def test_custom_parameters(tmp_path) -> None:
     assert np.array_equal(plant.control_limit, [20.0, 20.0])
     assert np.array_equal(plant.state_low, [-200.0, -200.0])
     assert plant.dt == 0.1
-    assert np.array_equal(plant.bounds()[1], [50.0, 200.0])
+    assert np.array_equal(plant.bounds()[1], [49.0, 200.0])
     x, wall = plant.step([45.0, 0.0], [20.0, 0.0])
-    assert np.array_equal(x, [50.0, 0.0]) and wall
+    assert np.array_equal(x, [49.0, 0.0]) and wall
     path = tmp_path / "tiny.toml"
     path.write_text("steps = 4\n[[peak]]\ncenter_mm = [0, 0]\nradius_mm = [100, 100]\n")
     assert SocialPositioning(str(path)).preference.name == "tiny"

@@ -12,6 +12,8 @@ System = Literal["A", "R", "AR"]
 Epoch = Literal["pattern", "batched"]
 SYSTEMS: tuple[str, ...] = ("A", "R", "AR")
 EPOCHS: tuple[str, ...] = ("pattern", "batched")
+Probe = Literal["random", "axes"]
+PROBES: tuple[str, ...] = ("random", "axes")
 
 
 @dataclass(frozen=True)
@@ -57,9 +59,10 @@ class LearnerConfig:
     step corrects more than the whole error. Not in the thesis."""
     init_scale: float = 0.3
     """Half-width of the uniform range the initial weights are drawn from ("small random")."""
-    replace_ties: bool = False
+    replace_ties: bool = True
     """Rules 8-6 and 8-7 also replace a target on an equal gain (``>=`` for ``>``), so on a
-    quantised surface the newest of equally good moves is kept, not the first. Not in the
+    quantised surface the newest of equally good moves is kept, not the first: a probe that
+    finds a way up where an older move found the same gain can then teach it. Not in the
     thesis."""
     momentum: float = 0.0
     """μ of a heavy-ball step inside both threads (8.3.1 suggests momentum): each
@@ -68,6 +71,10 @@ class LearnerConfig:
     exploration: float = constants.EXPLORATION
     """Standard deviation, as a share of K, of a probe: a random move added to the output
     once no feedback has come for a while. 0 (the thesis) never probes. Not in the thesis."""
+    probe: Probe = "axes"
+    """``"random"``: a probe adds Gaussian noise to the output. ``"axes"``: a probe is a move
+    of ``exploration`` K along one control axis, replacing the output, each axis and sign in
+    turn; the wait grows only once every direction has found nothing. Not in the thesis."""
     exploration_after: int = 10
     """Quiet steps (ΔR = 0) before the first probe."""
     exploration_backoff: float = 2.0
@@ -81,6 +88,8 @@ class LearnerConfig:
             raise UwlInputError(f"system must be one of {', '.join(SYSTEMS)}, got {self.system!r}")
         if self.epoch not in EPOCHS:
             raise UwlInputError(f"epoch must be one of {', '.join(EPOCHS)}, got {self.epoch!r}")
+        if self.probe not in PROBES:
+            raise UwlInputError(f"probe must be one of {', '.join(PROBES)}, got {self.probe!r}")
         if self.hidden < 1:
             raise UwlInputError(f"hidden must be at least 1, got {self.hidden}")
         if self.reactive_window < 0:

@@ -26,7 +26,7 @@ from uwl.network import AxisNetworks
 from uwl.plant import Plant
 from uwl.threads import AdaptiveThread, ReactiveThread, ThreadStep, no_step
 
-CHECKPOINT_FORMAT = 1
+CHECKPOINT_FORMAT = 2
 
 
 class Learner:
@@ -68,9 +68,14 @@ class Learner:
                                        cfg.reactive_decay, cfg.reactive_window, pattern, norm)
         self.step = 0
         self.quiet = 0  # quiet steps (ΔR = 0) since the last feedback or probe
-        self.probe_wait = float(cfg.exploration_after)
-        self._probing = False  # the last act() added a probe
-        self._window: deque[tuple[int, FloatArray]] = deque(maxlen=cfg.reactive_window + 1)
+        self._probing: tuple[int, ...] | None = None  # the cell of the last act()'s probe
+        self.probe_turn = 0  # probes that found nothing since the last that found better
+        # per cell, the probe rounds that found nothing better there: the wait before the
+        # next probe grows where probing has failed (a flat top) and not elsewhere
+        self.probe_fails: dict[tuple[int, ...], int] = {}
+        # the reactive window: (step, state, the state's memory cell), oldest first
+        self._window: deque[tuple[int, FloatArray, tuple[int, ...]]] = deque(
+            maxlen=cfg.reactive_window + 1)
         self._mid = (plant.state_high + plant.state_low) / 2.0
         self._half = (plant.state_high - plant.state_low) / (2.0 * cfg.input_range)
         self._use_h = plant.has_inverse and cfg.secondary_rule
@@ -81,12 +86,39 @@ class Learner:
         xv = self._state("state x", x)
         y = self._act(xv)
         cfg = self.config
-        self._probing = cfg.exploration > 0 and self.quiet >= self.probe_wait
-        if self._probing:
-            # no feedback for a while: probe with a small random move (the learner's RNG)
-            noise = self.rng.normal(0.0, cfg.exploration, self.plant.m) * self.plant.control_limit
-            y = np.clip(y + noise, -self.plant.control_limit, self.plant.control_limit)
+        self._probing = None
+        if cfg.exploration > 0:
+            cell = self.memory.cell(xv)
+            if self.quiet >= self._wait(cell):
+                self._probing = cell
+                y = self._probe(y)
         return y
+
+    def probe_wait(self, x: ArrayLike) -> float:
+        """The quiet steps after which the learner probes at state ``x``: ``exploration_after``
+        times ``exploration_backoff`` to the power of the probe rounds that found nothing
+        better in ``x``'s cell, at most ``exploration_max_wait``."""
+        return self._wait(self.memory.cell(self._state("state x", x)))
+
+    def _wait(self, cell: tuple[int, ...]) -> float:
+        cfg = self.config
+        fails = self.probe_fails.get(cell, 0)
+        return float(min(cfg.exploration_after * cfg.exploration_backoff ** fails,
+                         cfg.exploration_max_wait))
+
+    def _probe(self, y: FloatArray) -> FloatArray:
+        """The move tried after a quiet spell, in place of (``"axes"``) or around
+        (``"random"``) the output ``y``."""
+        cfg, limit = self.config, self.plant.control_limit
+        if cfg.probe == "axes":
+            # one control axis, one sign, in turn: +axis 0, -axis 0, +axis 1, ...; a move of
+            # its own, so that an output saturated against a wall can still turn
+            turn = self.probe_turn % (2 * self.plant.m)
+            move = np.zeros(self.plant.m)
+            move[turn // 2] = (1.0 if turn % 2 == 0 else -1.0) * cfg.exploration
+            return move * limit
+        noise = self.rng.normal(0.0, cfg.exploration, self.plant.m) * limit
+        return np.clip(y + noise, -limit, limit)
 
     def observe(self, x: ArrayLike, y: ArrayLike, x_next: ArrayLike, dR: float
                 ) -> StepMeasurement:
@@ -110,7 +142,7 @@ class Learner:
 
         k = self.step
         updates = self._select(k, xv, yv, xn, d, undo)
-        self._window.append((k, xv))
+        self._window.append((k, xv, self.memory.cell(xv)))
         adaptive = self._adaptive_epoch() if self.config.adaptive else no_step(self.plant.m)
         reactive = self._reactive_epoch(k) if self.config.reactive else no_step(self.plant.m)
         self.step = k + 1
@@ -120,14 +152,17 @@ class Learner:
     # -- inside a step ---------------------------------------------------------------------------
     def _after_probe(self, d: float) -> None:
         cfg = self.config
-        if self._probing:
-            self._probing = False
+        cell = self._probing
+        if cell is not None:
+            self._probing = None
             self.quiet = 0
-            if d > 0:  # the probe found a better state: keep probing soon
-                self.probe_wait = float(cfg.exploration_after)
-            else:  # nothing better nearby: wait longer before the next probe
-                self.probe_wait = min(self.probe_wait * cfg.exploration_backoff,
-                                      float(cfg.exploration_max_wait))
+            if d > 0:  # the probe found a better state: probe soon again here
+                self.probe_fails.pop(cell, None)
+                return
+            self.probe_turn += 1
+            # a round found nothing better (for "axes": no direction did): wait longer here
+            if cfg.probe == "random" or self.probe_turn % (2 * self.plant.m) == 0:
+                self.probe_fails[cell] = self.probe_fails.get(cell, 0) + 1
         else:
             self.quiet = 0 if d != 0 else self.quiet + 1
 
@@ -175,8 +210,8 @@ class Learner:
 
     def _reactive_epoch(self, k: int) -> ThreadStep:
         steps, states, targets = [], [], []
-        for t, xt in self._window:  # oldest first, so the newest pattern comes last
-            target = self.memory.target(self.memory.cell(xt))
+        for t, xt, cell in self._window:  # oldest first, so the newest pattern comes last
+            target = self.memory.target(cell)
             if target is not None:
                 steps.append(t)
                 states.append(xt)
@@ -193,8 +228,7 @@ class Learner:
         xs = np.asarray(states, dtype=np.float64)
         if xs.ndim != 2 or xs.shape[1] != self.plant.n:
             raise UwlInputError(f"states must have shape (N, {self.plant.n}), got {xs.shape}")
-        U = torch.from_numpy(self._normalise(xs))
-        return np.asarray(self.networks.forward(U).numpy() * self.plant.control_limit)
+        return np.asarray(self.networks(self._normalise(xs)) * self.plant.control_limit)
 
     # -- checkpoints -------------------------------------------------------------------------------
     def state_dict(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
@@ -212,10 +246,11 @@ class Learner:
             "seed": self.seed,
             "step": self.step,
             "quiet": self.quiet,
-            "probe_wait": self.probe_wait,
-            "probing": self._probing,
+            "probing": None if self._probing is None else list(self._probing),
+            "probe_turn": self.probe_turn,
+            "probe_fails": [[*cell, n] for cell, n in self.probe_fails.items()],
             "rng": self.rng.bit_generator.state,
-            "window_steps": [t for t, _ in self._window],
+            "window_steps": [t for t, _, _ in self._window],
         }
         arrays: dict[str, np.ndarray] = {
             f"net_{k}": v.numpy().copy() for k, v in self.networks.parameters().items()
@@ -223,7 +258,7 @@ class Learner:
         if self.config.momentum > 0:
             arrays.update({f"vel_{k}": v.copy() for k, v in self.networks.velocity.items()})
         arrays.update({f"mem_{k}": v for k, v in self.memory.to_arrays().items()})
-        arrays["window_states"] = np.array([x for _, x in self._window]).reshape(
+        arrays["window_states"] = np.array([x for _, x, _ in self._window]).reshape(
             -1, self.plant.n)
         arrays["torch_rng"] = self._torch_gen.get_state().numpy().copy()
         return meta, arrays
@@ -258,13 +293,17 @@ class Learner:
         learner.memory.load_arrays({k[4:]: v for k, v in arrays.items() if k.startswith("mem_")})
         learner.step = int(meta["step"])
         learner.quiet = int(meta["quiet"])
-        learner.probe_wait = float(meta["probe_wait"])
-        learner._probing = bool(meta["probing"])
+        probing = meta["probing"]
+        learner._probing = None if probing is None else tuple(int(v) for v in probing)
+        learner.probe_turn = int(meta["probe_turn"])
+        learner.probe_fails = {tuple(int(v) for v in row[:-1]): int(row[-1])
+                               for row in meta["probe_fails"]}
         learner.rng.bit_generator.state = meta["rng"]
         learner._torch_gen.set_state(torch.from_numpy(arrays["torch_rng"].astype(np.uint8)))
         learner._window.clear()
         for t, x in zip(meta["window_steps"], arrays["window_states"], strict=True):
-            learner._window.append((int(t), np.asarray(x, dtype=np.float64)))
+            xv = np.asarray(x, dtype=np.float64)
+            learner._window.append((int(t), xv, learner.memory.cell(xv)))
         return learner
 
     def __repr__(self) -> str:

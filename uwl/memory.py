@@ -57,6 +57,7 @@ class TrainingMemory:
         self.m = int(m)
         self.replace_ties = bool(replace_ties)
         self.width = (self.high - self.low) / res
+        self._res = res.tolist()
         self._index: dict[tuple[int, ...], int] = {}
         n = self.low.size
         self._cells = np.zeros((0, n), dtype=np.int64)
@@ -74,8 +75,8 @@ class TrainingMemory:
 
     def cell(self, x: FloatArray) -> tuple[int, ...]:
         """The cell ``x̂`` whose centre is nearest ``x`` (states on the box edge included)."""
-        idx = np.floor((x - self.low) / self.width).astype(np.int64)
-        return tuple(int(v) for v in np.clip(idx, 0, self.resolution - 1))
+        idx = np.floor((x - self.low) / self.width).tolist()
+        return tuple(min(max(int(v), 0), int(r) - 1) for v, r in zip(idx, self._res, strict=True))
 
     def centre(self, cell: tuple[int, ...]) -> FloatArray:
         """The centre of a cell."""

@@ -7,7 +7,9 @@ them). The m networks are independent; their weights are stored stacked, one sli
 axis, so that one call evaluates or trains all of them.
 
 Backpropagation is written out (5-3, 5-4) rather than left to autograd: for networks this
-small, autograd's bookkeeping costs more than the arithmetic. A test checks the two agree.
+small, autograd's bookkeeping costs more than the arithmetic. The batched step and the
+forward pass over many states are torch; the per-step loops (one state, one incremental
+epoch) are compiled in :mod:`uwl.kernels`. Tests check both against autograd.
 """
 
 from __future__ import annotations
@@ -15,10 +17,10 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from uwl import kernels
 from uwl.checks import FloatArray
 
 DTYPE = torch.float64
-_EPS = 1e-6  # keeps the normalised step finite where a tanh output saturates
 
 
 def _forward(W1: torch.Tensor, b1: torch.Tensor, W2: torch.Tensor, b2: torch.Tensor,
@@ -48,50 +50,19 @@ def _pattern_epoch(W1: torch.Tensor, b1: torch.Tensor, W2: torch.Tensor, b2: tor
                    alpha: float, normalised: bool = False, momentum: float = 0.0,
                    velocity: tuple[np.ndarray, ...] | None = None) -> None:
     # Incremental backpropagation: the weights change after every pattern (5-3). The loop
-    # runs on numpy views that share the tensors' memory: per pattern, numpy's call overhead
-    # is a quarter of torch's, and the tensors are updated in place all the same.
-    w1, c1, w2, c2 = W1.numpy(), b1.numpy(), W2.numpy(), b2.numpy()
-    us, ts, ws, rate = U.numpy(), T.numpy(), w.numpy(), lr.numpy()
-    rate1 = rate[:, None]
-    rate2 = rate[:, None, None]
-    inv = 1.0 / alpha
-    for i in range(us.shape[0]):
-        u = us[i]
-        hidden = np.tanh((w1 @ u + c1) * inv)                 # (m, H)
-        out = np.tanh((hidden * w2).sum(1) + c2)              # (m,)
-        slope = 1.0 - out * out
-        d2 = (ts[i] - out) * slope * ws[i]                    # (5-4), output layer
-        d1 = d2[:, None] * w2 * (1.0 - hidden * hidden) * inv  # (5-4), hidden layer
-        step, step1, step2 = rate, rate1, rate2
-        if normalised:
-            # |d out / d weights|^2 per axis network: the step then corrects a share
-            # rate * w_i of the pattern's error, whatever the network's gradient scale.
-            q = w2 * (1.0 - hidden * hidden) * inv
-            norm = slope * slope * (1.0 + (hidden * hidden).sum(1)
-                                    + (q * q).sum(1) * (1.0 + u @ u)) + _EPS
-            step = np.minimum(rate * ws[i], 1.0) / (ws[i] * norm)
-            step1 = step[:, None]
-            step2 = step[:, None, None]
-        if velocity is None:
-            w2 += step1 * d2[:, None] * hidden
-            c2 += step * d2
-            w1 += step2 * d1[:, :, None] * u
-            c1 += step1 * d1
-        else:
-            # heavy-ball momentum (8.3.1): each change adds μ times the previous change
-            v1, u1, v2, u2 = velocity
-            v2 *= momentum
-            v2 += step1 * d2[:, None] * hidden
-            u2 *= momentum
-            u2 += step * d2
-            v1 *= momentum
-            v1 += step2 * d1[:, :, None] * u
-            u1 *= momentum
-            u1 += step1 * d1
-            w2 += v2
-            c2 += u2
-            w1 += v1
-            c1 += u1
+    # is compiled (uwl.kernels) and works on numpy views that share the tensors' memory, so
+    # the tensors are updated in place.
+    if velocity is None or momentum <= 0.0:
+        momentum = 0.0
+        velocity = (_NONE3, _NONE2, _NONE2, _NONE1)
+    v1, u1, v2, u2 = velocity
+    kernels.pattern_epoch(W1.numpy(), b1.numpy(), W2.numpy(), b2.numpy(),
+                          np.ascontiguousarray(U.numpy()), np.ascontiguousarray(T.numpy()),
+                          np.ascontiguousarray(w.numpy()), np.ascontiguousarray(lr.numpy()),
+                          1.0 / alpha, normalised, momentum, v1, u1, v2, u2)
+
+
+_NONE1, _NONE2, _NONE3 = np.zeros(0), np.zeros((0, 0)), np.zeros((0, 0, 0))
 
 
 class AxisNetworks:
@@ -152,8 +123,10 @@ class AxisNetworks:
     def __call__(self, u: FloatArray) -> FloatArray:
         """Outputs in [-1, 1] for normalised inputs (n,) or (N, n), as numpy."""
         arr = np.asarray(u, dtype=np.float64)
-        out = self.forward(torch.from_numpy(np.atleast_2d(arr)))
-        res = out.numpy()
+        # the compiled loop: a step's single state costs far less than through torch
+        res = kernels.forward(self.W1.numpy(), self.b1.numpy(), self.W2.numpy(),
+                              self.b2.numpy(), np.ascontiguousarray(np.atleast_2d(arr)),
+                              1.0 / self.alpha)
         return res[0] if arr.ndim == 1 else res
 
     @torch.no_grad()

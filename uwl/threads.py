@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from uwl import kernels
 from uwl.checks import FloatArray
 from uwl.network import DTYPE, AxisNetworks
 
@@ -49,9 +50,10 @@ def weighted_error(net: AxisNetworks, U: torch.Tensor, T: torch.Tensor,
     """sum_i weights_i / 2 ((t_i - out_i))^2 per axis, targets already divided by K (5-8, 6-1)."""
     if U.shape[0] == 0:
         return np.zeros(net.m)
-    out = net.forward(U)
-    err = 0.5 * ((T - out) ** 2 * weights.unsqueeze(1)).sum(0)
-    return err.numpy().copy()
+    return kernels.weighted_error(net.W1.numpy(), net.b1.numpy(), net.W2.numpy(),
+                                  net.b2.numpy(), np.ascontiguousarray(U.numpy()),
+                                  np.ascontiguousarray(T.numpy()),
+                                  np.ascontiguousarray(weights.numpy()), 1.0 / net.alpha)
 
 
 class AdaptiveThread:

@@ -1,0 +1,129 @@
+"""The networks' per-step inner loops, compiled with numba (5-3, 5-4, 5-8, 6-1).
+
+The thesis trains pattern by pattern: the weights change after every pattern, so an epoch
+is a loop that cannot be vectorised over patterns. For networks this small (10 hidden
+neurons, a few inputs) a Python loop spends almost all of its time on call overhead; these
+loops run the same arithmetic compiled. They work in place on the numpy views of the torch
+weight tensors, and ``tests/test_network.py`` checks them against torch autograd.
+
+Arrays: ``w1`` (m, H, n), ``c1`` (m, H), ``w2`` (m, H), ``c2`` (m); states ``us`` (N, n)
+already normalised; targets ``ts`` (N, m) already divided by K.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from uwl.checks import FloatArray
+
+EPS = 1e-6
+"""Keeps the normalised step finite where a tanh output saturates."""
+
+
+@njit(cache=True)
+def _hidden(w1: FloatArray, c1: FloatArray, u: FloatArray, inv: float, j: int,
+            hidden: FloatArray) -> None:
+    # hidden_h = tanh((W1 u + b1)_h / α) (5-9), for axis network j
+    H, n = w1.shape[1], w1.shape[2]
+    for h in range(H):
+        a = c1[j, h]
+        for i in range(n):
+            a += w1[j, h, i] * u[i]
+        hidden[h] = math.tanh(a * inv)
+
+
+@njit(cache=True)
+def _output(w2: FloatArray, c2: FloatArray, hidden: FloatArray, j: int) -> float:
+    a = c2[j]
+    for h in range(hidden.shape[0]):
+        a += w2[j, h] * hidden[h]
+    return math.tanh(a)
+
+
+@njit(cache=True)
+def forward(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray, us: FloatArray,
+            inv: float) -> FloatArray:
+    """Outputs in [-1, 1], shape (N, m), for normalised states ``us`` (N, n)."""
+    N, m, H = us.shape[0], w1.shape[0], w1.shape[1]
+    out = np.empty((N, m))
+    hidden = np.empty(H)
+    for k in range(N):
+        for j in range(m):
+            _hidden(w1, c1, us[k], inv, j, hidden)
+            out[k, j] = _output(w2, c2, hidden, j)
+    return out
+
+
+@njit(cache=True)
+def weighted_error(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray,
+                   us: FloatArray, ts: FloatArray, ws: FloatArray, inv: float) -> FloatArray:
+    """``sum_i ws_i / 2 (ts_i - out_i)^2`` per axis (5-8, 6-1): shape (m,)."""
+    m, H = w1.shape[0], w1.shape[1]
+    err = np.zeros(m)
+    hidden = np.empty(H)
+    for k in range(us.shape[0]):
+        for j in range(m):
+            _hidden(w1, c1, us[k], inv, j, hidden)
+            e = ts[k, j] - _output(w2, c2, hidden, j)
+            err[j] += 0.5 * ws[k] * e * e
+    return err
+
+
+@njit(cache=True)
+def pattern_epoch(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray,
+                  us: FloatArray, ts: FloatArray, ws: FloatArray, rate: FloatArray,
+                  inv: float, normalised: bool, momentum: float, v1: FloatArray,
+                  u1: FloatArray, v2: FloatArray, u2: FloatArray) -> None:
+    """One incremental epoch: a gradient step after every pattern (5-3, 5-4), in place.
+
+    Pattern ``i`` descends ``ws_i / 2 (ts_i - out_i)^2`` with axis ``j``'s rate ``rate_j``.
+    With ``normalised`` the step is divided by the squared norm of the output's gradient, so
+    it corrects the share ``min(rate_j ws_i, 1)`` of the pattern's error. With ``momentum``
+    > 0 each change adds μ times the previous change, kept in ``v1, u1, v2, u2`` (the
+    shapes of ``w1, c1, w2, c2``); with 0 they are not touched.
+    """
+    m, H, n = w1.shape[0], w1.shape[1], w1.shape[2]
+    hidden = np.empty(H)
+    d1 = np.empty(H)
+    for k in range(us.shape[0]):
+        u = us[k]
+        uu = 1.0
+        for i in range(n):
+            uu += u[i] * u[i]
+        for j in range(m):
+            _hidden(w1, c1, u, inv, j, hidden)
+            out = _output(w2, c2, hidden, j)
+            slope = 1.0 - out * out
+            d2 = (ts[k, j] - out) * slope * ws[k]          # output delta (5-4)
+            hh = 1.0
+            qq = 0.0
+            for h in range(H):
+                q = w2[j, h] * (1.0 - hidden[h] * hidden[h]) * inv
+                d1[h] = d2 * q                              # hidden delta (5-4)
+                hh += hidden[h] * hidden[h]
+                qq += q * q
+            step = rate[j]
+            if normalised:
+                norm = slope * slope * (hh + qq * uu) + EPS
+                step = min(rate[j] * ws[k], 1.0) / (ws[k] * norm)
+            if momentum > 0.0:
+                for h in range(H):
+                    v2[j, h] = momentum * v2[j, h] + step * d2 * hidden[h]
+                    w2[j, h] += v2[j, h]
+                    u1[j, h] = momentum * u1[j, h] + step * d1[h]
+                    c1[j, h] += u1[j, h]
+                    for i in range(n):
+                        v1[j, h, i] = momentum * v1[j, h, i] + step * d1[h] * u[i]
+                        w1[j, h, i] += v1[j, h, i]
+                u2[j] = momentum * u2[j] + step * d2
+                c2[j] += u2[j]
+            else:
+                for h in range(H):
+                    w2[j, h] += step * d2 * hidden[h]
+                    c1[j, h] += step * d1[h]
+                    for i in range(n):
+                        w1[j, h, i] += step * d1[h] * u[i]
+                c2[j] += step * d2
