@@ -103,6 +103,23 @@ def test_the_cli_runs_a_protocol(tmp_path: Path) -> None:
     assert (out / "summary.json").is_file() and (out / "seed-0" / "results.json").is_file()
 
 
+def test_the_cli_runs_uwls_default_learner(tmp_path: Path) -> None:
+    out = tmp_path / "cli-uwl"
+    assert main(["reproduce", "ch5-one-peak", "--quick", "--seeds", "1", "--jobs", "1",
+                 "--no-figures", "--variant", "uwl", "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["variant"] == "uwl" and summary["config"]["probe"] == "axes"
+
+
+def test_a_variant_only_for_the_protocols_that_have_one(tmp_path: Path) -> None:
+    options = ReproduceOptions(seeds=1, out=tmp_path / "x", quick=True, show_progress=False)
+    with pytest.raises(UwlInputError, match="ch4-rl runs one method only"):
+        reproduce("ch4-rl", options, "uwl")
+    with pytest.raises(UwlInputError, match="variant must be one of thesis, uwl"):
+        reproduce("ch5-one-peak", options, "best")
+    assert not (tmp_path / "x").exists()  # refused before anything was written
+
+
 def test_the_page_is_written_from_the_summaries(tmp_path: Path) -> None:
     runs = tmp_path / "runs"
     _run("ch5-one-peak", runs / "ch5-one-peak", figures=True)
@@ -147,17 +164,28 @@ def test_the_simulated_person_clicks_as_stated() -> None:
     route = Route("t", (-1000.0, 1000.0))
     always = SimulatedPerson(route, comment_rate=1.0, wrong=0.0)
     assert always.feedback(np.array([-1000.0, 0.0]), np.array([-1000.0, 500.0])) == 1.0
-    assert always.feedback(np.array([-1000.0, 500.0]), np.array([-1000.0, 490.0])) == -1.0
+    assert always.feedback(np.array([-1000.0, 500.0]), np.array([-1000.0, 440.0])) == -1.0
     assert always.feedback(np.array([-1000.0, 1000.0]), np.array([-1000.0, 1000.0])) == 1.0
+    # standing (moved under 25 mm) away from the goal: no click; the comments due wait for
+    # the next moves of 25 mm or more, one per move
+    assert always.feedback(np.array([0.0, 0.0]), np.array([10.0, 20.0])) == 0.0
+    assert always.feedback(np.array([0.0, 0.0]), np.array([10.0, 20.0])) == 0.0
+    assert always.pending == 2
+    assert always.feedback(np.array([0.0, 0.0]), np.array([25.0, 0.0])) == -1.0
+    assert always.pending == 2  # one more came due, one was given
+    eager = SimulatedPerson(route, comment_rate=1.0, wrong=0.0, still=0.0)
+    assert eager.feedback(np.array([0.0, 0.0]), np.array([0.0, 0.0])) == -1.0
     wrong = SimulatedPerson(route, comment_rate=1.0, wrong=1.0)
     assert wrong.feedback(np.array([-1000.0, 0.0]), np.array([-1000.0, 500.0])) == -1.0
     silent = SimulatedPerson(route, comment_rate=0.0)
     assert silent.feedback(np.array([0.0, 0.0]), np.array([-1000.0, 1000.0])) == 0.0
     sparse = SimulatedPerson(route, comment_rate=0.084, seed=3)
-    clicks = [sparse.feedback(np.array([0.0, 0.0]), np.array([-10.0, 10.0]))
+    clicks = [sparse.feedback(np.array([0.0, 0.0]), np.array([-100.0, 100.0]))
               for _ in range(20_000)]
     assert np.mean(np.array(clicks) != 0) == pytest.approx(0.084, abs=0.006)
     assert sparse.counts["rewarding"] + sparse.counts["penalising"] == \
         int(np.sum(np.array(clicks) != 0))
     with pytest.raises(UwlInputError, match="wrong"):
         SimulatedPerson(route, wrong=1.5)
+    with pytest.raises(UwlInputError, match="still"):
+        SimulatedPerson(route, still=-1.0)

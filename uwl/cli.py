@@ -55,12 +55,15 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--seeds", type=_positive, default=20, help="seeds (default 20)")
     rep.add_argument("--first-seed", type=int, default=0, help="the first seed (default 0)")
     rep.add_argument("--out", type=Path, default=None, help="output folder "
-                     "(default runs/reproduce/NAME)")
+                     "(default runs/reproduce/NAME, runs/reproduce-uwl/NAME for --variant uwl)")
     rep.add_argument("--jobs", type=_positive, default=None,
                      help="worker processes (default: the machine's cores)")
     rep.add_argument("--quick", action="store_true",
                      help="a tiny budget that only checks the protocol runs")
     rep.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    rep.add_argument("--variant", choices=("thesis", "uwl"), default="thesis",
+                     help="the method: the thesis's as written (default) or uwl's default "
+                     "learner (Chapter 5 and 6 protocols only)")
 
     cmp = sub.add_parser("compare", help="uwl against linear reward-inaction, SAC, PPO and "
                          "the oracle on one preference")
@@ -105,11 +108,12 @@ def _reproduce(args: argparse.Namespace) -> int:
     from uwl.parallel import default_jobs
     from uwl.reproduce import ReproduceOptions, reproduce
 
-    out = args.out or Path("runs") / "reproduce" / args.name
+    folder = "reproduce" if args.variant == "thesis" else f"reproduce-{args.variant}"
+    out = args.out or Path("runs") / folder / args.name
     options = ReproduceOptions(seeds=args.seeds, out=out, first_seed=args.first_seed,
                                jobs=args.jobs or default_jobs(), quick=args.quick,
                                figures=not args.no_figures)
-    summary = reproduce(args.name, options)
+    summary = reproduce(args.name, options, args.variant)
     for line in summary.get("headline", []):
         print(line)
     print(f"{args.name}: {args.seeds} seeds; wrote {out / 'summary.json'}")

@@ -81,11 +81,27 @@ def protocol(name: str) -> Protocol:
     return functions[name]
 
 
-def reproduce(name: str, options: ReproduceOptions) -> dict[str, Any]:
-    """Run protocol ``name`` and write its ``summary.json``; returns the summary."""
+VARIANT_PROTOCOLS = ("ch5-one-peak", "ch6-corridor-a", "ch6-single-walk", "ch6-corridor-ar",
+                     "ch6-clicks")
+"""The protocols that run either method: ``"thesis"`` (the thesis's method as written) or
+``"uwl"`` (uwl's default learner)."""
+METHODS = ("thesis", "uwl")
+"""The methods a protocol of :data:`VARIANT_PROTOCOLS` can run."""
+
+
+def reproduce(name: str, options: ReproduceOptions, variant: str = "thesis"
+              ) -> dict[str, Any]:
+    """Run protocol ``name`` with the method ``variant`` and write its ``summary.json``;
+    returns the summary."""
     run = protocol(name)
+    if variant not in METHODS:
+        raise UwlInputError(f"variant must be one of {', '.join(METHODS)}, got {variant!r}")
+    if variant != "thesis" and name not in VARIANT_PROTOCOLS:
+        raise UwlInputError(f"{name} runs one method only; variant {variant!r} applies to "
+                            f"{', '.join(VARIANT_PROTOCOLS)}")
     options.out.mkdir(parents=True, exist_ok=True)
-    summary = run(options)
+    call: Callable[..., dict[str, Any]] = run  # the variant protocols take variant=
+    summary = call(options) if variant == "thesis" else call(options, variant=variant)
     summary = {"protocol": name, "seeds": options.seed_list, "quick": options.quick,
                **summary}
     text = json.dumps(summary, indent=1) + "\n"

@@ -66,6 +66,10 @@ GOAL_RADIUS_MM = 150.0
 PROGRESS_MM = 25.0
 """A move must bring the robot this much nearer along the wanted route (5% of K) for the
 person to call it progress."""
+STILL_MM = 25.0
+"""A move shorter than this, away from the goal, is not commented on: people "comment on
+the movement of the robot rather than its position" and learnt to be patient when it
+stopped at a wrong place (6.5.2). A comment due on such a step waits for the next move."""
 KEEP_OUT_MM = 900.0
 """The radius around the person that the ``around`` and ``difficult`` routes avoid."""
 
@@ -134,12 +138,21 @@ CONTINUES = {"target": False, "around": True, "difficult": False}
 """Whether a phase starts from the previous phase's learnt state (else random weights)."""
 
 
+PERSON = {"comment_rate": COMMENT_RATE, "wrong_clicks": WRONG_CLICKS,
+          "goal_radius_mm": GOAL_RADIUS_MM, "progress_mm": PROGRESS_MM, "still_mm": STILL_MM}
+"""The simulated person, as the cache key and the reports give it."""
+
+
 class SimulatedPerson(Teacher):
     """A person with two buttons who comments on a random share of the robot's moves.
 
     On a commented step the click is +1 when the move ended at the goal or brought the
     robot at least :data:`PROGRESS_MM` nearer along the wanted route, else -1; a share
-    ``wrong`` of clicks is flipped. A satisfied person (:attr:`teaching` false) is silent.
+    ``wrong`` of clicks is flipped. A robot that stands (moved less than ``still`` mm)
+    away from the goal gets no click: the person comments on movement, and a comment due
+    while the robot stands is given on its next move, so that over a walk about
+    ``comment_rate`` of the steps are still commented on. A satisfied person
+    (:attr:`teaching` false) is silent.
 
     Parameters
     ----------
@@ -151,18 +164,24 @@ class SimulatedPerson(Teacher):
         The share of clicks that are wrong.
     seed
         Seeds which steps are commented on and which clicks are wrong.
+    still
+        The shortest move (mm) the person comments on away from the goal; 0 comments on
+        every step drawn.
     """
 
     binary = True
 
     def __init__(self, route: Route, comment_rate: float = COMMENT_RATE,
-                 wrong: float = WRONG_CLICKS, seed: int = 0):
+                 wrong: float = WRONG_CLICKS, seed: int = 0, still: float = STILL_MM):
         for name, value in (("comment_rate", comment_rate), ("wrong", wrong)):
             if not 0.0 <= value <= 1.0:
                 raise UwlInputError(f"{name} must be a fraction in [0, 1], got {value}")
-        self.route, self.comment_rate, self.wrong = route, comment_rate, wrong
+        if not still >= 0.0:
+            raise UwlInputError(f"still must be >= 0 mm, got {still}")
+        self.route, self.comment_rate, self.wrong, self.still = route, comment_rate, wrong, still
         self.rng = np.random.default_rng(seed)
         self.teaching = True
+        self.pending = 0  # comments due, waiting for the robot to move
         self.counts = {"steps": 0, "rewarding": 0, "penalising": 0, "wrong": 0}
 
     def at_goal(self, x: FloatArray) -> bool:
@@ -181,8 +200,14 @@ class SimulatedPerson(Teacher):
         if not self.teaching:
             return 0.0
         self.counts["steps"] += 1
-        if self.rng.random() >= self.comment_rate:
+        if self.rng.random() < self.comment_rate:
+            self.pending += 1
+        if self.pending == 0:
             return 0.0
+        moved = float(np.linalg.norm(np.asarray(x_next) - np.asarray(x)))
+        if moved < self.still and not self.at_goal(x_next):
+            return 0.0  # nothing moved: the patient person waits for the next move
+        self.pending -= 1
         click = self.judge(x, x_next)
         if self.rng.random() < self.wrong:
             click = -click
@@ -302,7 +327,7 @@ def run_seed(seed: int, out: Path, budget: Budget, variant: Variant) -> dict[str
     cfg = learner_config(variant, "AR", binary=True)
     folder = seed_dir(out, seed)
     key = {"protocol": "clicks", "variant": variant, "config": cfg.to_dict(),
-           "budget": budget.__dict__, "seed": seed}
+           "budget": budget.__dict__, "seed": seed, "person": PERSON}
     hit = cached_seed(folder, key)
     if hit is not None:
         return hit
@@ -327,9 +352,7 @@ def run_seed(seed: int, out: Path, budget: Budget, variant: Variant) -> dict[str
         "system": cfg.system,
         "variant": variant,
         "seed": seed,
-        "protocol": {"budget": budget.__dict__, "comment_rate": COMMENT_RATE,
-                     "wrong_clicks": WRONG_CLICKS, "goal_radius_mm": GOAL_RADIUS_MM,
-                     "progress_mm": PROGRESS_MM,
+        "protocol": {"budget": budget.__dict__, **PERSON,
                      "phases": [{"name": r.name, "goal_mm": list(r.goal),
                                  "keep_out_mm": r.keep_out,
                                  "from_previous_state": CONTINUES[r.name]} for r in ROUTES]},
@@ -411,10 +434,7 @@ def run(options: ReproduceOptions, variant: Variant = "thesis") -> dict[str, Any
         "variant": variant,
         "config": learner_config(variant, "AR", binary=True).to_dict(),
         "budget": budget.__dict__,
-        "comment_rate": COMMENT_RATE,
-        "wrong_clicks": WRONG_CLICKS,
-        "goal_radius_mm": GOAL_RADIUS_MM,
-        "progress_mm": PROGRESS_MM,
+        **PERSON,
         "metrics": phases,
         "claims": claims,
         "per_seed": [{"seed": s, **m} for s, m in zip(seeds, per_seed, strict=True)],

@@ -6,6 +6,10 @@ Usage::
     python -m uwl.reproduce.report_doc                             # write from the runs
     python -m uwl.reproduce.report_doc --run --variant uwl --runs runs/reproduce-uwl
     python -m uwl.reproduce.report_doc --beside runs/reproduce-uwl # both methods
+    python -m uwl.reproduce.report_doc --run --variant uwl --first-seed 100 \
+        --names ch5-one-peak ch6-corridor-a ch6-corridor-ar --runs runs/reproduce-uwl-100
+    python -m uwl.reproduce.report_doc --beside runs/reproduce-uwl \
+        --holdout runs/reproduce-uwl-100                              # and held-out seeds
 
 ``--run`` runs the five protocols in order (``ch6-single-walk`` after ``ch6-corridor-a``,
 whose state after walk 40 it starts from) into ``RUNS/NAME`` and times them; seeds already
@@ -66,21 +70,13 @@ def _protocol_functions() -> dict[str, Callable[..., dict[str, Any]]]:
 
 
 def run_variant(name: str, options: ReproduceOptions, variant: Variant) -> dict[str, Any]:
-    """Run protocol ``name`` with the method ``variant`` and write its ``summary.json``, as
-    :func:`uwl.reproduce.reproduce` does for the thesis's method."""
-    if variant == "thesis":
-        return reproduce(name, options)
-    options.out.mkdir(parents=True, exist_ok=True)
-    summary = _protocol_functions()[name](options, variant=variant)
-    summary = {"protocol": name, "seeds": options.seed_list, "quick": options.quick,
-               **summary}
-    atomic_write_bytes(options.out / "summary.json",
-                       (json.dumps(summary, indent=1) + "\n").encode())
-    return summary
+    """Run protocol ``name`` with the method ``variant`` and write its ``summary.json``."""
+    return reproduce(name, options, variant)
 
 
 def run_all(runs: Path, seeds: int, jobs: int, quick: bool = False,
-            names: Sequence[str] = ORDER, variant: Variant = "thesis") -> dict[str, Any]:
+            names: Sequence[str] = ORDER, variant: Variant = "thesis",
+            first_seed: int = 0) -> dict[str, Any]:
     """Run the protocols into ``runs/NAME``; returns their wall times."""
     import os
 
@@ -90,7 +86,8 @@ def run_all(runs: Path, seeds: int, jobs: int, quick: bool = False,
     for name in names:
         t0 = time.perf_counter()
         run_variant(name, ReproduceOptions(seeds=seeds, out=runs / name, jobs=jobs,
-                                           quick=quick, show_progress=None), variant)
+                                           first_seed=first_seed, quick=quick,
+                                           show_progress=None), variant)
         timing["protocols"][name] = round(time.perf_counter() - t0, 1)
     timing["total_s"] = round(time.perf_counter() - start, 1)
     timing["load_average_end"] = os.getloadavg()[0]
@@ -318,7 +315,10 @@ SECTION_NOTES = {
         "A simulated person comments on a random share `comment_rate` of steps: +1 when the "
         "move ended at the goal (within `goal_radius_mm`) or brought the robot at least "
         "`progress_mm` nearer along the wanted route, else -1; a share `wrong_clicks` of "
-        "clicks is flipped. Rules 6-3 and 6-4 select the training data; System A-R.",
+        "clicks is flipped. A robot that moved less than `still_mm` away from the goal gets "
+        "no click, and a comment due then waits for its next move: people \"comment on the "
+        "movement of the robot rather than its position\" and learnt to wait when it stopped "
+        "(6.5.2). Rules 6-3 and 6-4 select the training data; System A-R.",
         "Phases: `target` [-1000, 1000] mm straight, from random weights; `around` the same "
         "goal around a disc about the person (do not cross their front or back), from the "
         "learnt state; `difficult` [1000, -1000] mm around the disc, from random weights.",
@@ -358,11 +358,30 @@ def _details(name: str, s: dict[str, Any]) -> list[str]:
     return _table(rows, ["measurement", "median over seeds (spread)"])
 
 
-def write_page(runs: Path, docs: Path, other: Path | None = None) -> Path:
+def _holdout_lines(holdout: Path) -> list[str]:
+    """uwl's default on seeds no choice was made on: each protocol's claims and the
+    corridor's contrasts."""
+    found = {n: s for n in ORDER if (s := _load(holdout, n)) is not None}
+    if not found:
+        return []
+    header = ["protocol", "claim", "the thesis", "uwl's default: median (spread)", "verdict"]
+    rows = [[f"`{n}` (seeds {s['seeds'][0]}-{s['seeds'][-1]})", *r]
+            for n, s in found.items() for r in _claims_rows(s)]
+    rows += [["`ch6-corridor-a` vs `-ar`", *r] for r in _contrast_rows(corridor_contrasts(
+        found.get("ch6-corridor-a"), found.get("ch6-corridor-ar")), None)]
+    return ["", "## uwl's default on held-out seeds", "",
+            "uwl's probes were chosen on seeds 0-5 of the corridor (`docs/choices.md`), which "
+            "are among the seeds above. The same protocols on seeds no choice was made on:",
+            "", *_table(rows, header)]
+
+
+def write_page(runs: Path, docs: Path, other: Path | None = None,
+               holdout: Path | None = None) -> Path:
     """Write ``docs/reproduction.md``, its figures and ``reproduction-summary.json``.
 
     ``other`` holds the same protocols run with uwl's default method, if they were: their
-    claims are shown beside the thesis's method's.
+    claims are shown beside the thesis's method's. ``holdout`` holds uwl's default run on
+    other seeds, shown in a section of its own.
     """
     summaries = {n: _load(runs, n) for n in ORDER}
     alt = {n: _load(other, n) for n in ORDER} if other is not None else {}
@@ -408,8 +427,9 @@ def write_page(runs: Path, docs: Path, other: Path | None = None) -> Path:
         header += ["uwl's default: median (spread)", "verdict"]
         alt_counts = ", ".join(f"`{n}` {len(v['seeds'])} seeds" for n, v in alt.items()
                                if v is not None)
-        lines.append(f"- uwl's default method (normalised steps and probes, "
-                     f"`docs/choices.md`) beside it, where it was run: {alt_counts} (a `-` "
+        lines.append(f"- uwl's default method (normalised steps, probes along the control "
+                     f"axes with a wait per memory cell, ties replace; `docs/choices.md`) "
+                     f"beside it, where it was run: {alt_counts} (a `-` "
                      "marks a protocol not run with it).")
     lines += ["", "## Verdicts", ""]
     rows = []
@@ -433,7 +453,8 @@ def write_page(runs: Path, docs: Path, other: Path | None = None) -> Path:
         lines += [f"- {t}" for t in SECTION_NOTES[n]]
         budget = s.get("budget", {})
         extra = {k: s[k] for k in ("comment_rate", "wrong_clicks", "goal_radius_mm",
-                                   "progress_mm", "near_goal_reward", "lower_seed_offset")
+                                   "progress_mm", "still_mm", "near_goal_reward",
+                                   "lower_seed_offset")
                  if k in s}
         lines.append("- Budget: " + ", ".join(f"{k} {_num(v)}" for k, v in
                                                {**budget, **extra}.items()))
@@ -449,6 +470,8 @@ def write_page(runs: Path, docs: Path, other: Path | None = None) -> Path:
                       f"({len(found_alt['seeds'])} seeds)</summary>", "",
                       *_details(n, found_alt), "", "</details>", ""]
         lines += _figures(runs, docs, n, s)
+    if holdout is not None:
+        lines += _holdout_lines(holdout)
     lines += ["", "## Choices where the thesis is silent", "", *CHOICES, "",
               "## What was tried where a claim did not reproduce", "", *TRIED,
               ("- uwl's default is shown beside the thesis's method in the tables above."
@@ -473,9 +496,8 @@ def write_page(runs: Path, docs: Path, other: Path | None = None) -> Path:
 CHOICES = [
     "- **Method.** The thesis's method as written (`LearnerConfig.faithful`). Its open values "
     "(H of 5-10, the initial weights) are the best of the sweeps in `docs/choices.md`; none "
-    "was chosen on these protocols. uwl's default (normalised steps and probes) runs the "
-    "same protocols with `report_doc --variant uwl` (each protocol's `run` takes "
-    "`variant=\"uwl\"`).",
+    "was chosen on these protocols. uwl's default learner runs the same protocols with "
+    "`uwl reproduce NAME --variant uwl` or `report_doc --run --variant uwl`.",
     "- **Success** of a walk: the top reward step held for the last 20 of its steps.",
     "- **Oscillation at the peak**: half the peak-to-peak swing of the output over the last "
     "20 steps of a successful walk, the largest axis, over K (5 mm is 1% of K = 500 mm).",
@@ -491,7 +513,9 @@ CHOICES = [
     "40 upper walks, with only the system changed; R and A-R keep its memory and weights.",
     "- **Clicks**: the person is simulated (the thesis had three people): the click judges "
     "the move against the wanted route (straight, or around a 900 mm disc about the "
-    "person); 10% of clicks are wrong (the thesis gives no figure); the person stops "
+    "person); 10% of clicks are wrong (the thesis gives no figure); a robot standing "
+    "(under 25 mm moved) away from the goal gets no click, the comment waiting for its next "
+    "move; the person stops "
     "teaching after a walk that reached and held the goal within 400 steps; walks end "
     "once the goal is held for 20 steps or after 2000 steps; at most 5 taught walks per "
     "phase (the thesis: fully learnt after about 5); 3 silent check walks of 400 steps.",
@@ -504,9 +528,12 @@ TRIED = [
     "`docs/choices.md` (`sweep1`, `sweep4`, `sweep5`, `sweep7`): the values used here are "
     "their best on the one-peak protocol; larger rates saturate the networks, smaller ones "
     "learn too slowly within 40 walks.",
-    "- uwl's additions (normalised steps, probes; `docs/choices.md`) are kept beside the "
-    "faithful method and run on the same protocols with `--variant uwl`; they were tuned "
-    "on the one-peak preference with System A-R only, not on these protocols.",
+    "- uwl's additions (`docs/choices.md`) run beside the faithful method on the same "
+    "protocols with `--variant uwl`. Normalised steps, H and the probe size were tuned on "
+    "the one-peak preference with System A-R; the probes' form (along the axes, a wait per "
+    "memory cell, ties replace) and the corridor's wall were chosen on seeds 0-5 of the "
+    "corridor with A-R, after the previous default failed there (upper walks median 0.6, "
+    "lower successes median 0). The held-out section shows them on other seeds.",
     "- Nothing in a protocol was changed to make a claim pass: the budgets, success test "
     "and thresholds are those stated above, fixed before the runs.",
 ]
@@ -524,13 +551,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--docs", type=Path, default=Path("docs"))
     parser.add_argument("--variant", choices=VARIANTS, default="thesis",
                         help="the method --run runs: the thesis's (default) or uwl's")
+    parser.add_argument("--first-seed", type=int, default=0, help="the first seed --run runs")
+    parser.add_argument("--names", nargs="+", choices=ORDER, default=list(ORDER),
+                        help="the protocols --run runs (default all, in order)")
     parser.add_argument("--beside", type=Path, default=None,
                         help="runs of uwl's default to show beside the thesis's method")
+    parser.add_argument("--holdout", type=Path, default=None,
+                        help="runs of uwl's default on held-out seeds, shown in their own "
+                        "section")
     args = parser.parse_args(argv)
     if args.run:
-        run_all(args.runs, args.seeds, args.jobs, args.quick, variant=args.variant)
+        run_all(args.runs, args.seeds, args.jobs, args.quick, names=args.names,
+                variant=args.variant, first_seed=args.first_seed)
     if args.variant == "thesis":
-        page = write_page(args.runs, args.docs, args.beside)
+        page = write_page(args.runs, args.docs, args.beside, args.holdout)
         print(f"wrote {page}")
     return 0
 
