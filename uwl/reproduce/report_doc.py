@@ -207,16 +207,17 @@ def _contrast_rows(contrasts: list[dict[str, Any]], alt: list[dict[str, Any]] | 
     return rows
 
 
-def _figures(runs: Path, docs: Path, name: str, summary: dict[str, Any]) -> list[str]:
+def _figures(runs: Path, docs: Path, name: str, summary: dict[str, Any], tag: str = ""
+             ) -> list[str]:
     out = docs / "figures" / "reproduction"
     lines = []
     for fig in DOC_FIGURES[name]:
         src = runs / name / "figures" / fig
         if not src.is_file():
             continue
-        dst = out / f"{name}-{fig}"
+        dst = out / f"{tag}{name}-{fig}"
         shrink_png(src, dst, FIGURE_WIDTH)
-        lines.append(f"![{name}: {fig[:-4]}](figures/reproduction/{dst.name})")
+        lines.append(f"![{tag}{name}: {fig[:-4]}](figures/reproduction/{dst.name})")
     return lines
 
 
@@ -415,7 +416,11 @@ def write_page(runs: Path, docs: Path, other: Path | None = None,
               "- Regenerate: `python -m uwl.reproduce.report_doc --run --seeds 20 --jobs 2` "
               "(or run each `uwl reproduce NAME --seeds 20 --out runs/reproduce/NAME`, "
               "`ch6-corridor-a` before `ch6-single-walk`, then "
-              "`python -m uwl.reproduce.report_doc`)."]
+              "`python -m uwl.reproduce.report_doc`). uwl's default beside it: the same "
+              "`--run` with `--variant uwl --runs runs/reproduce-uwl`, and on held-out seeds "
+              "with `--variant uwl --first-seed 100 --runs runs/reproduce-uwl-100`; then "
+              "`python -m uwl.reproduce.report_doc --beside runs/reproduce-uwl --holdout "
+              "runs/reproduce-uwl-100`."]
     if seeds and seeds[0] < 20 and not quick:
         lines.append(f"- **Fewer than 20 seeds** for some protocols: this page was generated "
                      f"from the seeds that had finished (as few as {seeds[0]}); the command "
@@ -470,6 +475,11 @@ def write_page(runs: Path, docs: Path, other: Path | None = None,
                       f"({len(found_alt['seeds'])} seeds)</summary>", "",
                       *_details(n, found_alt), "", "</details>", ""]
         lines += _figures(runs, docs, n, s)
+        if found_alt is not None and other is not None:
+            shown = _figures(other, docs, n, found_alt, tag="uwl-")
+            if shown:
+                lines += ["", f"uwl's default (seed {found_alt.get('representative_seed')}, "
+                          "nearest its median):", "", *shown]
     if holdout is not None:
         lines += _holdout_lines(holdout)
     lines += ["", "## Choices where the thesis is silent", "", *CHOICES, "",
