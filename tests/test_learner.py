@@ -328,7 +328,8 @@ def test_output_rejects_bad_shape(social: SocialPositioning) -> None:
 
 @pytest.mark.parametrize("field,value", [
     ("system", "B"), ("epoch", "minibatch"), ("hidden", 0), ("reactive_window", -1),
-    ("activation_alpha", 0.0), ("init_scale", -1.0), ("adaptive_limit", -0.5),
+    ("activation_alpha", 0.0), ("init_scale", -1.0), ("output_init_scale", 0.0),
+    ("adaptive_limit", -0.5),
     ("reactive_beta", math.nan), ("exploration", -0.1), ("exploration_after", -1),
     ("exploration_backoff", 0.5),
 ])

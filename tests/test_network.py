@@ -200,3 +200,16 @@ def test_normalised_step_never_corrects_more_than_the_whole_error() -> None:
               torch.tensor([0.5], dtype=torch.float64), True, normalised=True)
     after = float(net.forward(U)[0, 0])
     assert abs(after - 0.05) < 0.2 * abs(before - 0.05)
+
+
+def test_output_layer_has_its_own_initial_scale() -> None:
+    same = AxisNetworks(2, 2, 10, 0.3, 0.3, torch.Generator().manual_seed(4))
+    small = AxisNetworks(2, 2, 10, 0.3, 0.3, torch.Generator().manual_seed(4),
+                         output_scale=0.03)
+    # the same draws: the hidden layer as it was, the output layer a tenth of it
+    assert torch.equal(small.W1, same.W1) and torch.equal(small.b1, same.b1)
+    assert torch.allclose(small.W2, same.W2 / 10) and torch.allclose(small.b2, same.b2 / 10)
+    assert float(small.W2.abs().max()) <= 0.03
+    # so the first outputs are nearly still: |tanh(sum of 11 terms <= 0.03)| < 0.33
+    grid = torch.from_numpy(np.random.default_rng(0).uniform(-1, 1, (100, 2)))
+    assert float(small.forward(grid).abs().max()) < 0.33

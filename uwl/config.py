@@ -59,6 +59,10 @@ class LearnerConfig:
     step corrects more than the whole error. Not in the thesis."""
     init_scale: float = 0.3
     """Half-width of the uniform range the initial weights are drawn from ("small random")."""
+    output_init_scale: float | None = constants.OUTPUT_INIT_SCALE
+    """Half-width of the uniform range of the initial output-layer weights; ``None`` uses
+    ``init_scale``. Small, so that the first field is nearly still everywhere rather than
+    saturated towards a wall, where no feedback comes. Not in the thesis."""
     replace_ties: bool = True
     """Rules 8-6 and 8-7 also replace a target on an equal gain (``>=`` for ``>``), so on a
     quantised surface the newest of equally good moves is kept, not the first: a probe that
@@ -105,6 +109,9 @@ class LearnerConfig:
         if self.momentum > 0 and self.epoch != "pattern":
             raise UwlInputError("momentum needs epoch='pattern', got epoch="
                                 f"{self.epoch!r}")
+        if self.output_init_scale is not None and not self.output_init_scale > 0:
+            raise UwlInputError(f"output_init_scale must be > 0 or None, got "
+                                f"{self.output_init_scale}")
         for name in ("activation_alpha", "init_scale", "input_range"):
             if not getattr(self, name) > 0:
                 raise UwlInputError(f"{name} must be > 0, got {getattr(self, name)}")
@@ -130,7 +137,7 @@ class LearnerConfig:
         for that method."""
         return cls(system=system, adaptive_limit=constants.FAITHFUL_ADAPTIVE_LIMIT,
                    normalised_step=False, exploration=0.0, replace_ties=False,
-                   init_scale=constants.FAITHFUL_INIT_SCALE)
+                   init_scale=constants.FAITHFUL_INIT_SCALE, output_init_scale=None)
 
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain JSON values."""

@@ -27,5 +27,8 @@ ADAPTIVE_LIMIT = 3.0
 FAITHFUL_ADAPTIVE_LIMIT = 1.0
 #: Initial weights for the plain steps, chosen by a sweep (docs/choices.md).
 FAITHFUL_INIT_SCALE = 0.3
+#: Initial output-layer weights (not in the thesis beyond "small random"), chosen on the
+#: one-peak seeds whose field pointed into a wall from the first walk (docs/choices.md).
+OUTPUT_INIT_SCALE = 0.03
 #: Probe size as a share of K (not in the thesis), chosen by a sweep (docs/choices.md).
 EXPLORATION = 0.3

@@ -59,7 +59,7 @@ class Learner:
         self.rng = np.random.default_rng(self.seed)
         cfg = self.config
         self.networks = AxisNetworks(plant.n, plant.m, cfg.hidden, cfg.activation_alpha,
-                                     cfg.init_scale, self._torch_gen)
+                                     cfg.init_scale, self._torch_gen, cfg.output_init_scale)
         self.networks.momentum = cfg.momentum
         pattern = cfg.epoch == "pattern"
         norm = cfg.normalised_step

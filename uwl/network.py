@@ -80,22 +80,25 @@ class AxisNetworks:
         α in the hidden activation tanh(a / α) (5-9).
     init_scale
         Initial weights are drawn uniformly from ``[-init_scale, init_scale]``.
+    output_scale
+        The same for the output layer; ``None`` uses ``init_scale``.
     generator
         The torch generator that draws the initial weights.
     """
 
     def __init__(self, n: int, m: int, hidden: int, alpha: float, init_scale: float,
-                 generator: torch.Generator):
+                 generator: torch.Generator, output_scale: float | None = None):
         self.n, self.m, self.hidden, self.alpha = n, m, hidden, float(alpha)
 
-        def draw(*shape: int) -> torch.Tensor:
+        def draw(*shape: int, scale: float = init_scale) -> torch.Tensor:
             r = torch.rand(*shape, generator=generator, dtype=DTYPE)
-            return (2.0 * r - 1.0) * init_scale
+            return (2.0 * r - 1.0) * scale
 
         self.W1 = draw(m, hidden, n)
         self.b1 = draw(m, hidden)
-        self.W2 = draw(m, hidden)
-        self.b2 = draw(m)
+        out = init_scale if output_scale is None else output_scale
+        self.W2 = draw(m, hidden, scale=out)
+        self.b2 = draw(m, scale=out)
         self.momentum = 0.0
         """μ of the heavy-ball step, pattern by pattern only; 0 (the thesis) for none."""
         self.velocity = {k: np.zeros(v.shape) for k, v in self.parameters().items()}
