@@ -18,6 +18,7 @@ they are not the upper half's draws mirrored.
 from __future__ import annotations
 
 import json
+import math
 import tempfile
 from dataclasses import dataclass
 from functools import partial
@@ -265,10 +266,13 @@ def run_corridor(options: ReproduceOptions, system: System, variant: Variant = "
                              unit="share of K"))
     else:
         fails = spread([budget.lower_walks - m["lower_successes"] for m in per_seed])
+        # "not reached": A stays below the 18 of 20 that A-R's claim asks for
+        reached = budget.lower_walks - math.ceil(0.9 * budget.lower_walks)
         claims.append(claim(
             "A fails in the lower half", "the first lower walks fail; later ones stick at a "
-            "local minimum near the lower peak; the desired performance is not reached",
-            fails, fails["median"] is not None and fails["median"] >= 2,
+            "local minimum near the lower peak; the desired performance (A-R's 18 of 20) is "
+            "not reached (more than 2 of 20 fail)",
+            fails, fails["median"] is not None and fails["median"] > reached,
             unit="lower walks that fail"))
     upper = metrics["upper_success_rate_from_walk_2"]
     claims.insert(0, claim(
