@@ -69,7 +69,7 @@ class Learner:
         self.step = 0
         self.quiet = 0  # quiet steps (ΔR = 0) since the last feedback or probe
         self._probing: tuple[int, ...] | None = None  # the cell of the last act()'s probe
-        self.probe_turn = 0  # probes that found nothing since the last that found better
+        self.probe_turn = 0  # probes that found nothing better; mod 2m, the next direction
         # per cell, the probe rounds that found nothing better there: the wait before the
         # next probe grows where probing has failed (a flat top) and not elsewhere
         self.probe_fails: dict[tuple[int, ...], int] = {}

@@ -7,9 +7,10 @@ them). The m networks are independent; their weights are stored stacked, one sli
 axis, so that one call evaluates or trains all of them.
 
 Backpropagation is written out (5-3, 5-4) rather than left to autograd: for networks this
-small, autograd's bookkeeping costs more than the arithmetic. The batched step and the
-forward pass over many states are torch; the per-step loops (one state, one incremental
-epoch) are compiled in :mod:`uwl.kernels`. Tests check both against autograd.
+small, autograd's bookkeeping costs more than the arithmetic. The batched step and
+:meth:`AxisNetworks.forward` are torch; the incremental epoch, the weighted error and
+``AxisNetworks.__call__`` (what the learner acts and draws surfaces with) are the compiled
+loops of :mod:`uwl.kernels`. Tests check both against autograd.
 """
 
 from __future__ import annotations
@@ -45,6 +46,10 @@ def _batched_step(W1: torch.Tensor, b1: torch.Tensor, W2: torch.Tensor, b2: torc
     b1.add_(lr.unsqueeze(1) * d1.sum(0))
 
 
+_NONE1, _NONE2, _NONE3 = np.zeros(0), np.zeros((0, 0)), np.zeros((0, 0, 0))
+"""Empty velocities for the compiled epoch when there is no momentum."""
+
+
 def _pattern_epoch(W1: torch.Tensor, b1: torch.Tensor, W2: torch.Tensor, b2: torch.Tensor,
                    U: torch.Tensor, T: torch.Tensor, w: torch.Tensor, lr: torch.Tensor,
                    alpha: float, normalised: bool = False, momentum: float = 0.0,
@@ -60,9 +65,6 @@ def _pattern_epoch(W1: torch.Tensor, b1: torch.Tensor, W2: torch.Tensor, b2: tor
                           np.ascontiguousarray(U.numpy()), np.ascontiguousarray(T.numpy()),
                           np.ascontiguousarray(w.numpy()), np.ascontiguousarray(lr.numpy()),
                           1.0 / alpha, normalised, momentum, v1, u1, v2, u2)
-
-
-_NONE1, _NONE2, _NONE3 = np.zeros(0), np.zeros((0, 0)), np.zeros((0, 0, 0))
 
 
 class AxisNetworks:
