@@ -48,16 +48,18 @@ _SECONDARY_SHADE = "0.78"
 
 
 # -- shared helpers ---------------------------------------------------------------------------
-def _new_figure(width: float, height: float) -> Figure:
+def new_figure(width: float, height: float) -> Figure:
+    """A figure of its own on an Agg canvas (no pyplot state), laid out to fit."""
     fig = Figure(figsize=(width, height), layout="constrained")
     FigureCanvasAgg(fig)
     return fig
 
 
-def _save(fig: Figure, path: str | Path) -> Path:
+def save_figure(fig: Figure, path: str | Path, dpi: float = DPI) -> Path:
+    """Write ``fig`` as a PNG at ``path`` (folders made as needed), clear it, return the path."""
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=DPI)
+    fig.savefig(out, dpi=dpi)
     fig.clear()
     return out
 
@@ -185,7 +187,7 @@ def plot_walks(record: Record, plant: Plant, path: str | Path,
     X, Y, R = _reward_grid(plant)
     levels, steps = _reward_levels(R)
 
-    fig = _new_figure(7.2, 6.2)
+    fig = new_figure(7.2, 6.2)
     ax = fig.subplots()
     filled = ax.contourf(X, Y, R, levels=levels, cmap=_SURFACE_CMAP, vmin=float(levels[0]),
                          vmax=float(levels[-1]) + 0.6 * float(levels[-1] - levels[0]))
@@ -218,7 +220,7 @@ def plot_walks(record: Record, plant: Plant, path: str | Path,
     fig.legend(handles=handles, loc="outside lower center", ncols=2, fontsize=9,
                frameon=False)
     ax.set_title(f"{type(plant).__name__}: walks {', '.join(map(str, chosen))}")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 # -- Fig. 5-3 ---------------------------------------------------------------------------------
@@ -292,7 +294,7 @@ def plot_output_surface(learner: Learner, path: str | Path, grid: int = 20,
     levels, steps = _reward_levels(R)
     limit = plant.control_limit
 
-    fig = _new_figure(7.2, 6.2)
+    fig = new_figure(7.2, 6.2)
     ax = fig.subplots()
     lines = levels[1:-1] if len(levels) > 2 else levels
     single = len(lines) == 1  # a colour bar of a single line cannot be drawn: name it instead
@@ -354,7 +356,7 @@ def plot_output_surface(learner: Learner, path: str | Path, grid: int = 20,
                   ncols=len(handles), fontsize=8, frameon=False)
     ax.set_title(f"Output after {learner.step} steps, {len(centres)} training patterns "
                  f"(K = {', '.join(f'{v:g}' for v in limit)})", fontsize=11)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 # -- Fig. 5-6 ---------------------------------------------------------------------------------
@@ -451,7 +453,7 @@ def plot_measurements(record: Record, path: str | Path,
     primary = _column(c, "updates_primary", rows) > 0
     secondary = _column(c, "updates_secondary", rows) > 0
 
-    fig = _new_figure(9.0, 11.0)
+    fig = new_figure(9.0, 11.0)
     axes = fig.subplots(5, 1, sharex=True, height_ratios=[1.0, 0.8, 1.1, 1.0, 0.9])
     ax_y, ax_r, ax_e, ax_rate, ax_d = axes
 
@@ -507,7 +509,7 @@ def plot_measurements(record: Record, path: str | Path,
     for j in range(0, len(first), every):
         ax_y.text((float(starts[j]) + float(ends[j])) / 2.0, 1.02, f"walk {walk[first[j]]}",
                   transform=ax_y.get_xaxis_transform(), ha="center", va="bottom", fontsize=8)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 # -- learning curve ---------------------------------------------------------------------------
@@ -543,7 +545,7 @@ def plot_learning_curve(results: Sequence[WalkResult], path: str | Path) -> Path
                       dtype=np.float64)
     running = np.cumsum(success) / np.arange(1, len(success) + 1)
 
-    fig = _new_figure(8.0, 5.6)
+    fig = new_figure(8.0, 5.6)
     ax_s, ax_t = fig.subplots(2, 1, sharex=True, height_ratios=[1.0, 1.3])
     ax_s.plot(index, running, color="0.4", linewidth=1.0, label="success rate so far")
     ax_s.plot(index[success], np.ones(success.sum()), "o", color="tab:green",
@@ -571,4 +573,4 @@ def plot_learning_curve(results: Sequence[WalkResult], path: str | Path) -> Path
         ax_t.set_xticks(index)
     for ax in (ax_s, ax_t):
         ax.grid(True, color="0.92", linewidth=0.6)
-    return _save(fig, path)
+    return save_figure(fig, path)

@@ -10,25 +10,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 
 from uwl.checks import FloatArray
+from uwl.figures import new_figure, save_figure
 from uwl.plant import Plant
 
 DPI = 110
-
-
-def _figure(width: float, height: float) -> Figure:
-    fig = Figure(figsize=(width, height), layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def _save(fig: Figure, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI)
-    return path
 
 
 def plot_convergence(per_distance: dict[str, Any], path: Path, walks: int) -> Path:
@@ -40,7 +27,7 @@ def plot_convergence(per_distance: dict[str, Any], path: Path, walks: int) -> Pa
     sd = np.array([per_distance[str(d)]["convergence"]["std"] for d in ds])
     spread = np.array([per_distance[str(d)]["convergence_spread_over_states"]["mean"]
                        for d in ds])
-    fig = _figure(4.6, 3.2)
+    fig = new_figure(4.6, 3.2)
     ax = fig.add_subplot()
     ax.fill_between(ds, mean - spread, np.minimum(mean + spread, 1.0), color="0.88",
                     label="± spread over states")
@@ -51,7 +38,7 @@ def plot_convergence(per_distance: dict[str, Any], path: Path, walks: int) -> Pa
     ax.set_ylim(0.0, 1.05)
     ax.set_title(f"Convergence after {walks} walks (cf. Fig. 4-5)", fontsize=9)
     ax.legend(fontsize=7, loc="lower left")
-    return _save(fig, path)
+    return save_figure(fig, path, DPI)
 
 
 def plot_secondary(plant: Plant, scores: FloatArray, path: Path, title: str) -> Path:
@@ -62,7 +49,7 @@ def plot_secondary(plant: Plant, scores: FloatArray, path: Path, title: str) -> 
     ys = np.linspace(lo[1], hi[1], res + 1)
     cx, cy = (xs[:-1] + xs[1:]) / 2, (ys[:-1] + ys[1:]) / 2
     reward = np.array([[plant.reward(np.array([x, y])) for y in cy] for x in cx])
-    fig = _figure(7.6, 3.4)
+    fig = new_figure(7.6, 3.4)
     levels = np.linspace(0.0, 1.0, 21)  # fine steps: rs descends by (1 - ηs) per state
     for k, (data, name) in enumerate([(reward, "reward surface r"),
                                       (scores, f"secondary surface rs: {title}")]):
@@ -73,4 +60,4 @@ def plot_secondary(plant: Plant, scores: FloatArray, path: Path, title: str) -> 
         ax.set_xlabel("x (mm)")
         ax.set_ylabel("y (mm)")
     fig.colorbar(cs, ax=fig.axes, shrink=0.8, label="score")
-    return _save(fig, path)
+    return save_figure(fig, path, DPI)

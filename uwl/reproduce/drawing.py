@@ -15,30 +15,15 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
 from uwl.analysis.integrate import ImpliedReward
 from uwl.checks import FloatArray
+from uwl.figures import new_figure, save_figure
 
 DPI = 110
 """Resolution of the written PNGs (dots per inch)."""
 _SYSTEM_STYLE = {"A": ("tab:blue", "-"), "R": ("tab:red", "-"), "AR": ("k", "-")}
-
-
-def _figure(width: float, height: float) -> Figure:
-    fig = Figure(figsize=(width, height), layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def _save(fig: Figure, path: str | Path) -> Path:
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=DPI)
-    fig.clear()
-    return out
 
 
 def plot_implied_reward(implied: Sequence[ImpliedReward], titles: Sequence[str],
@@ -52,7 +37,7 @@ def plot_implied_reward(implied: Sequence[ImpliedReward], titles: Sequence[str],
     """
     if not implied or len(implied) != len(titles):
         raise ValueError("give one title per implied surface, and at least one surface")
-    fig = _figure(3.3 * (len(implied) + 1), 3.4)
+    fig = new_figure(3.3 * (len(implied) + 1), 3.4)
     axes = fig.subplots(1, len(implied) + 1, sharey=True)
     first = implied[0]
     X, Y = first.grid.mesh()
@@ -77,7 +62,7 @@ def plot_implied_reward(implied: Sequence[ImpliedReward], titles: Sequence[str],
     axes[0].set_ylabel(labels[1])
     fig.suptitle("integrated output surface, normalised to [0, 1] (red dashes: edge of the "
                  "reward slope)", fontsize=9)
-    return _save(fig, path)
+    return save_figure(fig, path, DPI)
 
 
 def plot_success_by_walk(success: Sequence[Sequence[bool]], path: str | Path,
@@ -91,7 +76,7 @@ def plot_success_by_walk(success: Sequence[Sequence[bool]], path: str | Path,
     if table.ndim != 2 or table.size == 0:
         raise ValueError("success must be a non-empty seeds x walks table")
     walks = np.arange(1, table.shape[1] + 1)
-    fig = _figure(7.0, 3.0)
+    fig = new_figure(7.0, 3.0)
     ax = fig.subplots()
     ax.bar(walks, table.mean(axis=0), width=0.85, color="0.55")
     for first, name in phases:
@@ -103,7 +88,7 @@ def plot_success_by_walk(success: Sequence[Sequence[bool]], path: str | Path,
     ax.set_ylabel("share of seeds\nthat succeeded")
     ax.set_title(title or f"{table.shape[0]} seeds", fontsize=10)
     ax.grid(True, axis="y", color="0.9")
-    return _save(fig, path)
+    return save_figure(fig, path, DPI)
 
 
 def plot_walk_comparison(traces: Mapping[str, Mapping[str, FloatArray]], path: str | Path,
@@ -115,7 +100,7 @@ def plot_walk_comparison(traces: Mapping[str, Mapping[str, FloatArray]], path: s
     """
     if not traces:
         raise ValueError("traces is empty")
-    fig = _figure(8.0, 8.0)
+    fig = new_figure(8.0, 8.0)
     axes = fig.subplots(5, 1, sharex=True, height_ratios=[1, 1, 0.8, 1, 1])
     names = ["(a) X output / K", "(b) Y output / K", "(c) reward", "(d) MSE, X network",
              "(e) MSE, Y network"]
@@ -140,4 +125,4 @@ def plot_walk_comparison(traces: Mapping[str, Mapping[str, FloatArray]], path: s
     axes[-1].set_xlabel("step of the walk")
     if title:
         axes[0].set_title(title, fontsize=10)
-    return _save(fig, path)
+    return save_figure(fig, path, DPI)
