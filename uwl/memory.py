@@ -3,7 +3,10 @@
 Each cell ``x̂`` holds a target control ``μt(x̂)`` and ``Δrt(x̂) >= 0``, the best reward gain
 seen by a move from it; both start at 0. Only cells that have been given a target are
 stored, so the memory grows with what has been explored, not with the size of the grid.
-Every change is logged as an :class:`Update`.
+The last :data:`UPDATE_LOG` changes are logged as :class:`Update` records: a learner that
+runs for hours changes its cells millions of times (every click rewrites one), and a log
+of them all would grow without bound in memory and in every checkpoint; each step's
+changes also come back to the caller in its :class:`~uwl.measurements.StepMeasurement`.
 
 The memory also keeps its patterns as the networks train on them, the cell centres scaled
 to the networks' inputs and the targets divided by K, computed once when a cell or a target
@@ -26,6 +29,9 @@ from uwl.scaling import InputScaling
 
 Rule = Literal["8-6", "8-7", "6-3", "6-4", "hindsight", "advantage"]
 RULES: tuple[Rule, ...] = ("8-6", "8-7", "6-3", "6-4", "hindsight", "advantage")
+UPDATE_LOG = 10_000
+"""How many of its latest changes a memory keeps in :attr:`TrainingMemory.updates` unless
+told otherwise: about 4 MiB of records (some 400 bytes each)."""
 
 
 @dataclass(frozen=True)
@@ -79,11 +85,15 @@ class TrainingMemory:
         K per control axis, which the networks' targets are divided by; 1 if not given.
     recent
         How many past moves to remember for late clicks (:meth:`credit`); 0 remembers none.
+    log
+        How many of the latest changes :attr:`updates` keeps; ``None`` keeps them all (the
+        log then grows with every change, without bound).
     """
 
     def __init__(self, low: ArrayLike, high: ArrayLike, resolution: ArrayLike, m: int,
                  replace_ties: bool = False, scaling: InputScaling | None = None,
-                 control_limit: ArrayLike | None = None, recent: int = 0):
+                 control_limit: ArrayLike | None = None, recent: int = 0,
+                 log: int | None = UPDATE_LOG):
         self.low = np.asarray(low, dtype=np.float64)
         self.high = np.asarray(high, dtype=np.float64)
         res = np.broadcast_to(np.asarray(resolution, dtype=np.int64), self.low.shape).copy()
@@ -99,9 +109,13 @@ class TrainingMemory:
         self._top = [int(r) - 1 for r in res.tolist()]  # the last cell on each axis
         self._index: dict[tuple[int, ...], int] = {}
         self._empty(0)
-        self.updates: list[Update] = []
         if recent < 0:
             raise UwlInputError(f"recent moves must be >= 0, got {recent}")
+        if log is not None and (isinstance(log, bool) or not isinstance(log, int) or log < 0):
+            raise UwlInputError(f"the update log's length must be a whole number >= 0 or "
+                                f"None, got {log!r}")
+        self.updates: deque[Update] = deque(maxlen=log)
+        """The latest changes, oldest first: at most ``log`` of them."""
         self.recent: deque[Move] = deque(maxlen=int(recent))
         """The last moves, oldest first, that a late click may be about."""
 
@@ -538,7 +552,7 @@ class TrainingMemory:
         for cell, target, gain in zip(cells, arrays["targets"], arrays["gains"], strict=True):
             i = self._append(tuple(int(v) for v in cell))
             self._set(i, target, gain)
-        self.updates = []
+        self.updates.clear()
         for step, cell, rule, old, new, gain in zip(
             arrays["update_step"], arrays["update_cell"], arrays["update_rule"],
             arrays["update_old"], arrays["update_new"], arrays["update_gain"], strict=True,

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from uwl import UwlInputError
-from uwl.memory import Move, TrainingMemory, Update
+from uwl.memory import UPDATE_LOG, Move, TrainingMemory, Update
 from uwl.scaling import InputScaling
 
 
@@ -94,6 +94,25 @@ def test_primary_rule_8_6_by_hand() -> None:
     assert mem.primary(5, np.array([50.0, 50.0]), np.array([1.0, 1.0]), -0.5) is None
     assert len(mem) == 1
     assert len(mem.updates) == 2
+
+
+# -- the update log ----------------------------------------------------------------------------
+def test_the_update_log_keeps_the_latest_changes_only() -> None:
+    mem = TrainingMemory([0.0, 0.0], [100.0, 100.0], 10, 2, log=3)
+    for step in range(5):  # five clicks on five cells: the log keeps steps 2, 3 and 4
+        mem.binary_reward(step, np.array([10.0 * step + 1, 1.0]), np.array([1.0, 0.0]))
+    assert [u.step for u in mem.updates] == [2, 3, 4] and len(mem) == 5
+    copy = TrainingMemory([0.0, 0.0], [100.0, 100.0], 10, 2, log=2)
+    copy.load_arrays(mem.to_arrays())  # a longer saved log loads its latest changes
+    assert [u.step for u in copy.updates] == [3, 4] and len(copy) == 5
+    assert small_memory().updates.maxlen == UPDATE_LOG
+    assert TrainingMemory([0.0], [1.0], 1, 1, log=None).updates.maxlen is None
+
+
+@pytest.mark.parametrize("log", [-1, 2.5, True, "10"])
+def test_a_bad_log_length_is_refused(log: object) -> None:
+    with pytest.raises(UwlInputError, match="update log"):
+        TrainingMemory([0.0], [1.0], 1, 1, log=log)  # type: ignore[arg-type]
 
 
 # -- rule 8-7 ---------------------------------------------------------------------------------

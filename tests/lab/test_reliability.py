@@ -10,7 +10,7 @@ import pytest
 from uwl import UwlInputError
 from uwl.lab.docgen.reliability import render
 from uwl.lab.reliability.kills import kill_loop
-from uwl.lab.reliability.soak import SETUPS, soak, soak_to_file
+from uwl.lab.reliability.soak import SETUPS, click_cells, soak, soak_to_file, update_log_bytes
 
 
 def test_every_kill_while_saving_leaves_a_loadable_checkpoint(tmp_path: Path) -> None:
@@ -26,6 +26,34 @@ def test_a_short_soak_measures_every_block(name: str) -> None:
         100, 200, 300, 400, 500]
     assert result["non_finite"] == 0 and result["past_limits"] == 0 and result["errors"] == 0
     assert all(b["rss_mib"] > 0 and b["us_per_step"] > 0 for b in result["blocks"])
+    changes = [b["changes"] for b in result["blocks"]]
+    assert changes == sorted(changes) and all(
+        b["logged"] == min(b["changes"], 10_000) for b in result["blocks"])
+
+
+def test_the_cells_a_click_can_reach_by_hand() -> None:
+    from plants.preference import Peak, Preference
+    from plants.social import SocialPositioning
+
+    # two reward steps: 1 within 100 mm of (0, 0), 0 elsewhere; moves of at most 100 mm,
+    # cells of 100 mm. The centre cell [-50, 50]^2 lies wholly on the top (its corner is
+    # 71 mm out), so no click is ever about it; every other cell within 250 mm per axis
+    # holds a state of reward 0 with a top state within 100 mm per axis (the corner cell
+    # [150, 250]^2 too: from (150, 150) to (71, 71) is 79 mm per axis), none farther out
+    disc = Preference(2, (Peak((0.0, 0.0), (100.0, 100.0), plateau=1.0),), name="disc")
+    plant = SocialPositioning(disc, limit_mm=100.0, map_mm=150.0)
+    plant.memory_resolution = 3  # a 3 x 3 map: the 8 cells around the centre
+    assert click_cells(plant) == 8
+    big = SocialPositioning(disc, limit_mm=100.0, map_mm=450.0)
+    big.memory_resolution = 9  # a 9 x 9 map: the 5 x 5 block around the centre, less it
+    assert click_cells(big) == 24
+    from plants.cart_pole import CartPole
+
+    assert click_cells(CartPole(3)) is None
+
+
+def test_an_update_record_costs_hundreds_of_bytes() -> None:
+    assert 150 < update_log_bytes(500) < 1000
 
 
 def test_the_soak_file_is_written_as_it_goes(tmp_path: Path) -> None:
@@ -39,7 +67,8 @@ def test_the_soak_file_is_written_as_it_goes(tmp_path: Path) -> None:
 
 
 def test_the_page_shows_the_measured_numbers() -> None:
-    block = {"step": 10, "rss_mib": 300.0, "us_per_step": 250.0, "patterns": 5}
+    block = {"step": 10, "rss_mib": 300.0, "us_per_step": 250.0, "patterns": 5,
+             "changes": 20_000, "logged": 10_000}
     summary = {
         "fuzz": {"total": 14, "cases_per_target": 7, "seed": 0, "failures": 0,
                  "targets": [{"target": "memory rules", "accepted": 3, "refused": 4,
@@ -47,7 +76,8 @@ def test_the_page_shows_the_measured_numbers() -> None:
         "kills": {"kills": 200, "loaded": 200, "refused": 0, "leftover_temporaries": 150,
                   "save_ms": 4.0, "max_delay_s": 0.05},
         "soak": {"cart-pole": {"steps": 10, "planned": 1_000_000, "finished": False,
-                               "blocks": [block]}},
+                               "walk_steps": 50, "click_cells": 1244, "blocks": [block]}},
+        "log": {"record_bytes": 2**20 / 10_000, "kept": 10_000},
         "noisy": {"seeds": [0, 1], "walks": 20, "steps": 400,
                   "rows": [{"wrong": 0.1, "delay": 2, "rate": 0.05, "success": 0.5,
                             "competent": 1, "competence": 4.0, "seeds": [0, 1]}]},
@@ -57,7 +87,10 @@ def test_the_page_shows_the_measured_numbers() -> None:
     }
     page = render(summary, "figures/x.png")
     assert "**200 of 200**" in page and "| memory rules | 7 | 3 | 4 | none |" in page
-    assert "| cart-pole | 10 (stopped) | 1,000,000 |" in page and "| 5 → 5 |" in page
+    assert ("| cart-pole | 50 | 10 of 1,000,000 (stopped) |" in page
+            and "| 5 → 5 (1,244) | 10 | 300.0, 300.0, 300.0 | 250 → 250 | 20,000 (10,000) |"
+            in page)
+    assert "such a log would hold as 2 MiB at the end and the bounded one holds as 1.0" in page
     assert "| 10% | 2 | 5% | 0.50 | 4.0 (1/2) |" in page
     assert "60.0 s on the local engine" in page and "results identical" in page
 

@@ -34,22 +34,64 @@ def _fuzz(f: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _filled(blocks: list[dict[str, Any]]) -> int:
+    """The first block from which the patterns stayed within 1% of their last count."""
+    last = blocks[-1]["patterns"]
+    i = len(blocks) - 1
+    while i > 0 and blocks[i - 1]["patterns"] >= 0.99 * last:
+        i -= 1
+    return i
+
+
+def _median(values: list[float]) -> float:
+    ordered = sorted(values)
+    mid = len(ordered) // 2
+    return ordered[mid] if len(ordered) % 2 else (ordered[mid - 1] + ordered[mid]) / 2
+
+
 def _soak(soaks: dict[str, Any]) -> list[str]:
-    lines = ["| plant | steps | planned | walks | non-finite | past the limits | refused "
-             "by the guards | memory (MiB) first → last | µs per step, first → last block | "
-             "patterns, first → last |", "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| plant | walk (steps) | steps | walks | non-finite | past the limits | refused "
+             "by the guards | patterns, first → last (cells a click can reach) | filled at "
+             "step | memory (MiB): first, at the fill, last | µs per step after the fill: "
+             "first tenth → last tenth (median) | changes to the memory (kept in the log) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, s in soaks.items():
         b = s["blocks"]
         refused = s.get("refused")
         guards = "?" if refused is None else str(sum(refused.values()))
-        done = "" if s.get("finished") else " (stopped)"
+        done = "" if s.get("finished") else f" of {s['planned']:,} (stopped)"
+        reach = f" ({s['click_cells']:,})" if s.get("click_cells") else ""
+        f = _filled(b)
+        after = [r["us_per_step"] for r in b[f:]]
+        tenth = max(1, len(after) // 10)
+        changes = (f"{b[-1]['changes']:,} ({b[-1]['logged']:,})" if "changes" in b[-1]
+                   else "not counted")
         lines.append(
-            f"| {name} | {s['steps']:,}{done} | {s['planned']:,} | {s.get('walks', '?')} | "
-            f"{s.get('non_finite', 'not counted')} | {s.get('past_limits', 'not counted')} | "
-            f"{guards} | {b[0]['rss_mib']:.0f} → {b[-1]['rss_mib']:.0f} | "
-            f"{b[0]['us_per_step']:.0f} → {b[-1]['us_per_step']:.0f} | "
-            f"{b[0]['patterns']} → {b[-1]['patterns']} |")
+            f"| {name} | {s.get('walk_steps', '?')} | {s['steps']:,}{done} | "
+            f"{s.get('walks', '?')} | {s.get('non_finite', 'not counted')} | "
+            f"{s.get('past_limits', 'not counted')} | {guards} | "
+            f"{b[0]['patterns']} → {b[-1]['patterns']}{reach} | {b[f]['step']:,} | "
+            f"{b[0]['rss_mib']:.1f}, {b[f]['rss_mib']:.1f}, {b[-1]['rss_mib']:.1f} | "
+            f"{_median(after[:tenth]):.0f} → {_median(after[-tenth:]):.0f} | {changes} |")
     return lines
+
+
+def _log(soaks: dict[str, Any], log: dict[str, Any] | None) -> list[str]:
+    if log is None:
+        return []
+    counted = {n: s["blocks"][-1]["changes"] for n, s in soaks.items()
+               if "changes" in s["blocks"][-1]}
+    if not counted:
+        return []
+    name = max(counted, key=lambda n: counted[n])
+    mib = counted[name] * log["record_bytes"] / 2**20
+    kept = min(counted[name], log["kept"]) * log["record_bytes"] / 2**20
+    return [f"The memory logs its changes as `Update` records, {log['record_bytes']:.0f} "
+            f"bytes each (measured with `tracemalloc`), and keeps the latest "
+            f"{log['kept']:,} (`uwl.memory.UPDATE_LOG`). A log of every change, as the "
+            f"memory once kept, grows with every click: the {name} soak changed the memory "
+            f"{counted[name]:,} times, which such a log would hold as {mib:.0f} MiB at the "
+            f"end and the bounded one holds as {kept:.1f} MiB.", ""]
 
 
 def _noisy(n: dict[str, Any]) -> list[str]:
@@ -98,11 +140,24 @@ def render(summary: dict[str, Any], figure: str) -> str:
         "`uwl.checkpoint.UPGRADES` brings every older format up to date on loading.", "",
         "## The soak", "",
         "Walk after walk on one plant; every control checked against the limits, every "
-        "number for finiteness, the resident memory and the time per step taken every "
-        "block of steps. The times are wall-clock, on the machine that ran the soak beside "
-        "whatever else ran there; the resident memory follows the patterns the memory "
-        "holds, which grow until every cell the walks reach has one.", "",
+        "number for finiteness, the resident memory, the time per step, the memory's "
+        "patterns and its changes taken every block of steps. Each soak runs in a process "
+        "of its own. The times are wall-clock, on the machine that ran the soak beside "
+        "whatever else ran there; each step trains on every pattern (one adaptive epoch), "
+        "so the time per step follows the patterns the memory holds.", "",
+        "Taught by clicks, a memory cell takes a pattern only from a click (rules 6-3 and "
+        "6-4), and a click needs a move of at most K from the cell that changes the reward: "
+        "cells on the flat rest of the map farther than K from the reward slope, and cells "
+        "wholly on its top step, never take one. The memory is full when it holds the cells "
+        "a click can reach (`uwl.lab.reliability.soak.click_cells`). A learner reaches the "
+        "top within a few steps of a start and then holds it, so each walk adds only the "
+        "few cells it passed: the one-peak soak walks fewer steps than the protocols' 400 "
+        "(the table's *walk*), from starts uniform over the map, for more starts in the "
+        "same steps; with walks of 400 steps the memory was still filling after 1,000,000 "
+        "steps. *Filled at step* is the first block from which the patterns stayed within "
+        "1% of their last count.", "",
         *_soak(summary["soak"]), "",
+        *_log(summary["soak"], summary.get("log")),
         f"![soak curves]({figure})", "",
         "## Noisy people", "",
         "The one-peak preference taught by clicks through `Sparse(Noisy(Delayed(ClickTeacher,"

@@ -279,7 +279,8 @@ class OneStepGreedy(ZeroForce):
 
 def run_episodes(controller: Controller, plant: Plant, rng: np.random.Generator,
                  episode_steps: int, episodes: int | None = None, budget: int | None = None,
-                 until_full: bool = True, feedback: RewardFunction | None = None
+                 until_full: bool = True, feedback: RewardFunction | None = None,
+                 on_step: Callable[[Step], None] | None = None
                  ) -> tuple[list[int], float, int]:
     """Episodes from starts drawn from ``rng``, each ending at a fall or after
     ``episode_steps`` steps (:func:`uwl.walk.run_walk`, a fall ends a walk).
@@ -304,6 +305,8 @@ def run_episodes(controller: Controller, plant: Plant, rng: np.random.Generator,
     feedback
         The reward whose change the teacher reports; the plant's (8-10) unless given. The
         regret is under (8-10) either way.
+    on_step
+        Also called with every step (to count the memory's changes, say).
 
     Returns
     -------
@@ -317,6 +320,8 @@ def run_episodes(controller: Controller, plant: Plant, rng: np.random.Generator,
     def add_regret(step: Step) -> None:
         nonlocal regret
         regret += 1.0 - step.reward
+        if on_step is not None:
+            on_step(step)
 
     while (episodes is None or len(lengths) < episodes) and (budget is None or steps < budget):
         x = plant.sample_start(rng)
@@ -342,13 +347,21 @@ def run_uwl(run: UwlRun, seed: int, variant: int = 3, budget: int = UWL_BUDGET,
     plant = CartPole(variant)  # type: ignore[arg-type]
     learner = Learner(plant, run.config, seed=seed)
     reward = foresight_reward(variant) if run.reward == "lyapunov" else None
+    # counted as they come: the memory's own log keeps only the latest changes
+    updates = {"8-6": 0, "8-7": 0, "advantage": 0}
+
+    def count(step: Step) -> None:
+        for u in getattr(step.measured, "updates", ()):
+            if u.rule in updates:
+                updates[u.rule] += 1
+
     start = time.perf_counter()
     episodes, regret, steps = run_episodes(learner, plant, _starts(seed, variant),
-                                           episode_steps, budget=budget, feedback=reward)
+                                           episode_steps, budget=budget, feedback=reward,
+                                           on_step=count)
     rec = _record(episodes, regret, steps, episode_steps, time.perf_counter() - start)
     rec["patterns"] = len(learner.memory)
-    rec["updates"] = {rule: sum(1 for u in learner.memory.updates if u.rule == rule)
-                      for rule in ("8-6", "8-7", "advantage")}
+    rec["updates"] = updates
     return rec
 
 

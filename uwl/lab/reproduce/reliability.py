@@ -2,12 +2,13 @@
 the sweep engines' timing, measured for ``docs/reliability.md``.
 
 Each part writes its own JSON under ``OUT`` as soon as it is done (``fuzz.json``,
-``kills.json``, ``soak/NAME.json``, ``noisy.json``, ``sweep-timing.json``) and is skipped
-when its file is there and finished, so a stopped run continues where it stopped; the
-soak's file is rewritten after every block of steps, and a soak that did not finish is
-reported with the steps it reached (delete its file to soak again: a soak does not
-resume). ``OUT/summary.json`` gathers them all, and the soak
-curves are drawn to ``OUT/figures/``.
+``kills.json``, ``soak/NAME.json``, ``log.json``, ``noisy.json``,
+``sweep-timing.json``) and is skipped when its file is there and finished, so a stopped
+run continues where it stopped; the soak's file is rewritten after every block of steps,
+and a soak that did not finish is reported with the steps it reached (delete its file to
+soak again: a soak does not resume). The two soaks run side by side in worker processes
+with ``--jobs 2`` or more. ``OUT/summary.json`` gathers them all, and the soak curves are
+drawn to ``OUT/figures/``.
 """
 
 from __future__ import annotations
@@ -79,24 +80,50 @@ def kills_part(out: Path, kills: int, seed: int) -> dict[str, Any]:
     return _write(out / "kills.json", {**result, "finished": True})
 
 
-def soak_part(out: Path, steps: int, seed: int) -> dict[str, Any]:
-    """Both soaks (:func:`uwl.lab.reliability.soak.soak_to_file`), continued where done."""
-    from uwl.lab.reliability.soak import SETUPS, soak_to_file
+def _soak_one(names: list[str], steps: int, folder: Path, seed: int, index: int
+              ) -> dict[str, Any]:
+    from uwl.lab.reliability.soak import soak_to_file
+
+    name = names[index]
+    return soak_to_file(name, steps, folder / f"{name}.json", seed=seed,
+                        block=max(100, min(10_000, steps // 20)))
+
+
+def soak_part(out: Path, steps: int, seed: int, jobs: int = 1) -> dict[str, Any]:
+    """Both soaks (:func:`uwl.lab.reliability.soak.soak_to_file`), continued where done;
+    side by side in worker processes with ``jobs`` >= 2, so that each measures the
+    resident memory of a process of its own."""
+    from functools import partial
+
+    from uwl.lab.parallel import map_seeds
+    from uwl.lab.reliability.soak import SETUPS
 
     folder = out / "soak"
     folder.mkdir(parents=True, exist_ok=True)
-    results = {}
+    results: dict[str, Any] = {}
     for name in SETUPS:
-        path = folder / f"{name}.json"
         try:
-            done = json.loads(path.read_text(encoding="utf-8"))
+            done = json.loads((folder / f"{name}.json").read_text(encoding="utf-8"))
         except (OSError, json.JSONDecodeError):
             done = None
-        if done is None or done.get("planned") != steps:
-            done = soak_to_file(name, steps, path, seed=seed,
-                                block=max(100, min(10_000, steps // 20)))
-        results[name] = done
-    return results
+        if done is not None and done.get("planned") == steps:
+            results[name] = done
+    todo = [name for name in SETUPS if name not in results]
+    ran = map_seeds(partial(_soak_one, todo, steps, folder, seed), range(len(todo)),
+                    jobs=min(jobs, 2))
+    results.update(zip(todo, ran, strict=True))
+    return {name: results[name] for name in SETUPS}
+
+
+def log_part(out: Path) -> dict[str, Any]:
+    """The bytes of one record in the memory's update log
+    (:func:`uwl.lab.reliability.soak.update_log_bytes`), against which the soak's count of
+    the memory's changes says what an unbounded log would have held."""
+    from uwl.lab.reliability.soak import update_log_bytes
+    from uwl.memory import UPDATE_LOG
+
+    return _write(out / "log.json", {"record_bytes": round(update_log_bytes(), 1),
+                                     "kept": UPDATE_LOG, "finished": True})
 
 
 def noisy_part(out: Path, seeds: list[int], walks: int, jobs: int,
@@ -151,25 +178,38 @@ def sweep_timing_part(out: Path, runs: int, jobs: int) -> dict[str, Any]:
 
 
 def plot_soak(soaks: dict[str, Any], folder: Path) -> list[Path]:
-    """The soak curves: resident memory and time per step against the steps done."""
+    """The soak curves against the steps done: resident memory, time per step, the
+    memory's patterns (with the cells a click can reach, where known) and its changes
+    (all of them, and those its log keeps)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     folder.mkdir(parents=True, exist_ok=True)
-    fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
-    for name, result in soaks.items():
+    fig, axes = plt.subplots(2, 2, figsize=(11, 6.4))
+    ax_rss, ax_time, ax_pat, ax_log = axes.ravel()
+    for i, (name, result) in enumerate(soaks.items()):
+        colour = f"C{i}"
         blocks = result["blocks"]
         steps = [b["step"] for b in blocks]
-        axes[0].plot(steps, [b["rss_mib"] for b in blocks], label=name)
-        axes[1].plot(steps, [b["us_per_step"] for b in blocks], label=name)
-        axes[2].plot(steps, [b["patterns"] for b in blocks], label=name)
-    for ax, label in zip(axes, ("resident memory (MiB)", "time per step (µs)",
-                                "patterns in memory"), strict=True):
+        ax_rss.plot(steps, [b["rss_mib"] for b in blocks], color=colour, label=name)
+        ax_time.plot(steps, [b["us_per_step"] for b in blocks], color=colour, label=name)
+        ax_pat.plot(steps, [b["patterns"] for b in blocks], color=colour, label=name)
+        if result.get("click_cells"):
+            ax_pat.axhline(result["click_cells"], color=colour, ls="--", lw=1,
+                           label=f"{name}: cells a click can reach")
+        if "changes" in blocks[-1]:
+            ax_log.plot(steps, [b["changes"] for b in blocks], color=colour,
+                        label=f"{name}: changes made")
+            ax_log.plot(steps, [b["logged"] for b in blocks], color=colour, ls=":",
+                        label=f"{name}: kept in the log")
+    for ax, label in ((ax_rss, "resident memory (MiB)"), (ax_time, "time per step (µs)"),
+                      (ax_pat, "patterns in memory"), (ax_log, "changes to the memory")):
         ax.set_xlabel("steps")
         ax.set_ylabel(label)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=7)
+    ax_log.set_yscale("symlog", linthresh=100)
     fig.tight_layout()
     path = folder / "soak.png"
     fig.savefig(path, dpi=110)
@@ -188,7 +228,8 @@ def run(options: ReproduceOptions) -> dict[str, Any]:
     parts["fuzz"] = fuzz if fuzz is not None and fuzz["failures"] == 0 else fuzz_part(
         out, budget["fuzz_cases"], seed)
     parts["kills"] = _done(out / "kills.json") or kills_part(out, budget["kills"], seed)
-    parts["soak"] = soak_part(out, budget["soak_steps"], seed)
+    parts["soak"] = soak_part(out, budget["soak_steps"], seed, options.jobs)
+    parts["log"] = _done(out / "log.json") or log_part(out)
     noisy_seeds = options.seed_list[: budget["noisy_seeds"]]
     parts["noisy"] = _done(out / "noisy.json") or noisy_part(
         out, noisy_seeds, budget["noisy_walks"], options.jobs, budget.get("noisy_grid"))
