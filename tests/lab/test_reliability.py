@@ -10,7 +10,14 @@ import pytest
 from uwl import UwlInputError
 from uwl.lab.docgen.reliability import render
 from uwl.lab.reliability.kills import kill_loop
-from uwl.lab.reliability.soak import SETUPS, click_cells, soak, soak_to_file, update_log_bytes
+from uwl.lab.reliability.soak import (
+    SETUPS,
+    click_cells,
+    clicked_moves,
+    soak,
+    soak_to_file,
+    update_log_bytes,
+)
 
 
 def test_every_kill_while_saving_leaves_a_loadable_checkpoint(tmp_path: Path) -> None:
@@ -56,6 +63,16 @@ def test_an_update_record_costs_hundreds_of_bytes() -> None:
     assert 150 < update_log_bytes(500) < 1000
 
 
+def test_the_clicked_moves_are_measured_on_the_soaks_walks() -> None:
+    moves = clicked_moves(SETUPS["one-peak-clicks"](), 300, seed=0)
+    assert moves["clicks"] > 0 and 0 < moves["median"] <= moves["p99"] <= moves["longest"]
+    assert moves["longest"] <= 500.0 and moves["patterns"] > 0
+    # the cells that clicks on the learner's moves reach are among those moves up to K reach
+    plant = SETUPS["one-peak-clicks"]().plant()
+    assert moves["patterns"] <= moves["click_cells"] <= click_cells(plant) == 1244
+    assert click_cells(plant, move=100.0) < click_cells(plant, move=300.0)
+
+
 def test_the_soak_file_is_written_as_it_goes(tmp_path: Path) -> None:
     soak_to_file("cart-pole", 300, tmp_path / "s.json", block=100)
     data = json.loads((tmp_path / "s.json").read_text())
@@ -78,6 +95,8 @@ def test_the_page_shows_the_measured_numbers() -> None:
         "soak": {"cart-pole": {"steps": 10, "planned": 1_000_000, "finished": False,
                                "walk_steps": 50, "click_cells": 1244, "blocks": [block]}},
         "log": {"record_bytes": 2**20 / 10_000, "kept": 10_000},
+        "moves": {"steps": 50_000, "clicks": 9_000, "median": 52.0, "p99": 150.0,
+                  "longest": 170.4, "patterns": 450, "click_cells": 620},
         "noisy": {"seeds": [0, 1], "walks": 20, "steps": 400,
                   "rows": [{"wrong": 0.1, "delay": 2, "rate": 0.05, "success": 0.5,
                             "competent": 1, "competence": 4.0, "seeds": [0, 1]}]},
@@ -90,6 +109,8 @@ def test_the_page_shows_the_measured_numbers() -> None:
     assert ("| cart-pole | 50 | 10 of 1,000,000 (stopped) |" in page
             and "| 5 → 5 (1,244) | 10 | 300.0, 300.0, 300.0 | 250 → 250 | 20,000 (10,000) |"
             in page)
+    assert "170 mm at the longest" in page and "up to 170 mm reach 620 cells" not in page
+    assert "no longer than 170 mm reach 620 cells" in page
     assert "such a log would hold as 2 MiB at the end and the bounded one holds as 1.0" in page
     assert "| 10% | 2 | 5% | 0.50 | 4.0 (1/2) |" in page
     assert "60.0 s on the local engine" in page and "results identical" in page

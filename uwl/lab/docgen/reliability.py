@@ -76,6 +76,24 @@ def _soak(soaks: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _moves(moves: dict[str, Any] | None, soaks: dict[str, Any]) -> list[str]:
+    if moves is None or moves.get("median") is None:
+        return []
+    peak = soaks.get("one-peak-clicks", {})
+    last = peak["blocks"][-1]["patterns"] if peak.get("blocks") else None
+    held = (f"; the soak's memory ended with {last:,} patterns, of the "
+            f"{peak['click_cells']:,} cells that clicks on moves up to K could reach"
+            if last is not None and peak.get("click_cells") else "")
+    return [f"Why the one-peak memory holds fewer cells than a click could reach: in the "
+            f"soak's first {moves['steps']:,} steps (the same walks, the same seed) the "
+            f"{moves['clicks']:,} moves that drew a click were {moves['median']:.0f} mm at "
+            f"the median along their longer axis, {moves['p99']:.0f} mm at the 99th "
+            f"percentile and {moves['longest']:.0f} mm at the longest, against K = 500 mm: "
+            "the learner crosses the reward slope's steps in short moves and probes, and "
+            f"clicks on moves no longer than {moves['longest']:.0f} mm reach "
+            f"{moves['click_cells']:,} cells{held}.", ""]
+
+
 def _log(soaks: dict[str, Any], log: dict[str, Any] | None) -> list[str]:
     if log is None:
         return []
@@ -157,6 +175,7 @@ def render(summary: dict[str, Any], figure: str) -> str:
         "steps. *Filled at step* is the first block from which the patterns stayed within "
         "1% of their last count.", "",
         *_soak(summary["soak"]), "",
+        *_moves(summary.get("moves"), summary["soak"]),
         *_log(summary["soak"], summary.get("log")),
         f"![soak curves]({figure})", "",
         "## Noisy people", "",

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from uwl import ClickTeacher, Learner, LearnerConfig, Plant, RewardTeacher, Teacher, UwlInputError
+from uwl.checks import FloatArray
 
 
 def resident_mib() -> float:
@@ -36,7 +37,8 @@ def resident_mib() -> float:
     return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
 
 
-def click_cells(plant: Plant, spacing: float = 10.0) -> int | None:
+def click_cells(plant: Plant, spacing: float = 10.0, move: float | None = None
+                ) -> int | None:
     """The memory cells a click can ever write on a plant whose state moves by its control
     (the social plant), or ``None`` for a plant without a reward over many states at once.
 
@@ -53,6 +55,9 @@ def click_cells(plant: Plant, spacing: float = 10.0) -> int | None:
         grid that the spacing divides.
     spacing
         The grid's spacing, in the state's units.
+    move
+        The largest move per axis, if less than ``K``: the cells that clicks on moves no
+        longer than the learner's can reach.
 
     Returns
     -------
@@ -71,7 +76,9 @@ def click_cells(plant: Plant, spacing: float = 10.0) -> int | None:
     r = np.asarray(preference.reward(grid), dtype=np.float64)
     best = r
     for axis in range(2):  # the best reward within K: a box maximum, one axis at a time
-        reach = int(plant.control_limit[axis] / ((high[axis] - low[axis]) / r.shape[axis]))
+        longest = plant.control_limit[axis] if move is None else min(
+            move, plant.control_limit[axis])
+        reach = int(longest / ((high[axis] - low[axis]) / r.shape[axis]))
         pad = [(0, 0), (0, 0)]
         pad[axis] = (reach, reach)
         padded = np.pad(best, pad, mode="edge")  # a move past the edge stops at it
@@ -164,7 +171,8 @@ SETUPS: dict[str, Callable[[], SoakSetup]] = {"one-peak-clicks": one_peak_clicks
 
 
 def soak(setup: SoakSetup, steps: int, seed: int = 0, block: int = 10_000,
-         on_block: Callable[[dict[str, Any]], None] | None = None) -> dict[str, Any]:
+         on_block: Callable[[dict[str, Any]], None] | None = None,
+         on_step: Callable[[FloatArray, float], None] | None = None) -> dict[str, Any]:
     """Run ``steps`` learning steps of ``setup`` and measure them block by block.
 
     Parameters
@@ -179,6 +187,8 @@ def soak(setup: SoakSetup, steps: int, seed: int = 0, block: int = 10_000,
         Steps per measurement.
     on_block
         Called with each block's row (a progress bar, a log).
+    on_step
+        Called with each step's control and feedback.
 
     Returns
     -------
@@ -188,7 +198,8 @@ def soak(setup: SoakSetup, steps: int, seed: int = 0, block: int = 10_000,
         (steps refused with a UwlInputError), ``walk_steps``, ``click_cells`` (what
         :func:`click_cells` counts, or ``None``) and ``blocks``: per block the step
         reached, the resident MiB, µs per step, patterns in memory, ``changes`` (the
-        memory's changes so far) and ``logged`` (those its update log holds).
+        memory's changes so far) and ``logged`` (those its update log holds); and
+        ``learner``, the learner itself.
     """
     if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
         raise UwlInputError(f"steps must be a whole number >= 1, got {steps!r}")
@@ -212,6 +223,8 @@ def soak(setup: SoakSetup, steps: int, seed: int = 0, block: int = 10_000,
             past += 1
         x_next, _ = plant.step(x, y)
         dR = teacher.feedback(x, x_next)
+        if on_step is not None:
+            on_step(y, dR)
         try:
             m = learner.observe(x, y, x_next, dR)
             changes += len(m.updates)
@@ -240,7 +253,7 @@ def soak(setup: SoakSetup, steps: int, seed: int = 0, block: int = 10_000,
     return {"name": setup.name, "steps": done, "walks": walks, "non_finite": non_finite,
             "past_limits": past, "errors": errors, "refused": learner.refused,
             "walk_steps": setup.walk_steps, "note": setup.note,
-            "click_cells": click_cells(plant), "blocks": blocks}
+            "click_cells": click_cells(plant), "blocks": blocks, "learner": learner}
 
 
 def soak_to_file(name: str, steps: int, path: Any, seed: int = 0, block: int = 10_000
@@ -277,6 +290,43 @@ def soak_to_file(name: str, steps: int, path: Any, seed: int = 0, block: int = 1
         atomic_write_bytes(path, json.dumps(partial, indent=1).encode())
 
     result = soak(SETUPS[name](), steps, seed, block, on_block=write)
+    del result["learner"]
     result.update(planned=steps, finished=True)
     atomic_write_bytes(path, json.dumps(result, indent=1).encode())
     return result
+
+
+def clicked_moves(setup: SoakSetup, steps: int, seed: int = 0) -> dict[str, Any]:
+    """How long the moves were that drew a click, over the first ``steps`` steps of
+    :func:`soak` (the same walks, for the same seed), and the cells clicks on moves no
+    longer can reach (:func:`click_cells`).
+
+    Parameters
+    ----------
+    setup
+        A soak's setup, taught by clicks.
+    steps
+        Steps to watch.
+    seed
+        As :func:`soak`.
+
+    Returns
+    -------
+    dict
+        ``steps``, ``clicks``, the ``median``, ``p99`` and ``longest`` clicked move (the
+        largest axis of the control, in the state's units), ``patterns`` after them and
+        ``click_cells`` for moves up to the longest.
+    """
+    sizes: list[float] = []
+
+    def watch(y: FloatArray, dR: float) -> None:
+        if dR != 0:
+            sizes.append(float(np.max(np.abs(y))))
+
+    learner = soak(setup, steps, seed, block=steps, on_step=watch)["learner"]
+    plant = setup.plant()
+    longest = max(sizes, default=0.0)
+    return {"steps": steps, "clicks": len(sizes),
+            "median": float(np.median(sizes)) if sizes else None,
+            "p99": float(np.percentile(sizes, 99)) if sizes else None, "longest": longest,
+            "patterns": len(learner.memory), "click_cells": click_cells(plant, move=longest)}

@@ -2,7 +2,7 @@
 the sweep engines' timing, measured for ``docs/reliability.md``.
 
 Each part writes its own JSON under ``OUT`` as soon as it is done (``fuzz.json``,
-``kills.json``, ``soak/NAME.json``, ``log.json``, ``noisy.json``,
+``kills.json``, ``soak/NAME.json``, ``log.json``, ``moves.json``, ``noisy.json``,
 ``sweep-timing.json``) and is skipped when its file is there and finished, so a stopped
 run continues where it stopped; the soak's file is rewritten after every block of steps,
 and a soak that did not finish is reported with the steps it reached (delete its file to
@@ -126,6 +126,15 @@ def log_part(out: Path) -> dict[str, Any]:
                                      "kept": UPDATE_LOG, "finished": True})
 
 
+def moves_part(out: Path, steps: int, seed: int) -> dict[str, Any]:
+    """The moves that drew a click in the first ``steps`` steps of the one-peak soak
+    (:func:`uwl.lab.reliability.soak.clicked_moves`): how far the learner's clicks reach."""
+    from uwl.lab.reliability.soak import SETUPS, clicked_moves
+
+    return _write(out / "moves.json", {**clicked_moves(SETUPS["one-peak-clicks"](), steps,
+                                                       seed), "finished": True})
+
+
 def noisy_part(out: Path, seeds: list[int], walks: int, jobs: int,
                grid: tuple[Any, Any, Any] | None = None) -> dict[str, Any]:
     """The noisy-people table (:func:`uwl.lab.reliability.noisy.noisy_table`), on its
@@ -230,6 +239,8 @@ def run(options: ReproduceOptions) -> dict[str, Any]:
     parts["kills"] = _done(out / "kills.json") or kills_part(out, budget["kills"], seed)
     parts["soak"] = soak_part(out, budget["soak_steps"], seed, options.jobs)
     parts["log"] = _done(out / "log.json") or log_part(out)
+    parts["moves"] = _done(out / "moves.json") or moves_part(
+        out, min(budget["soak_steps"], 50_000), seed)
     noisy_seeds = options.seed_list[: budget["noisy_seeds"]]
     parts["noisy"] = _done(out / "noisy.json") or noisy_part(
         out, noisy_seeds, budget["noisy_walks"], options.jobs, budget.get("noisy_grid"))
