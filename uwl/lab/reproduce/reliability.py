@@ -186,10 +186,12 @@ def sweep_timing_part(out: Path, runs: int, jobs: int) -> dict[str, Any]:
     return _write(out / "sweep-timing.json", {**timing, "finished": True})
 
 
-def plot_soak(soaks: dict[str, Any], folder: Path) -> list[Path]:
+def plot_soak(soaks: dict[str, Any], folder: Path, moves: dict[str, Any] | None = None
+              ) -> list[Path]:
     """The soak curves against the steps done: resident memory, time per step, the
-    memory's patterns (with the cells a click can reach, where known) and its changes
-    (all of them, and those its log keeps)."""
+    memory's patterns (with the cells a click can reach, where known, and those that clicks
+    on the learner's moves reach, from ``moves``) and its changes (all of them, and those
+    its log keeps)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -207,7 +209,11 @@ def plot_soak(soaks: dict[str, Any], folder: Path) -> list[Path]:
         ax_pat.plot(steps, [b["patterns"] for b in blocks], color=colour, label=name)
         if result.get("click_cells"):
             ax_pat.axhline(result["click_cells"], color=colour, ls="--", lw=1,
-                           label=f"{name}: cells a click can reach")
+                           label=f"{name}: cells a click on a move up to K can reach")
+        if name == "one-peak-clicks" and moves is not None and moves.get("click_cells"):
+            ax_pat.axhline(moves["click_cells"], color=colour, ls=":", lw=1,
+                           label=f"{name}: cells a click on a move up to "
+                                 f"{moves['longest']:.0f} mm can reach")
         if "changes" in blocks[-1]:
             ax_log.plot(steps, [b["changes"] for b in blocks], color=colour,
                         label=f"{name}: changes made")
@@ -219,6 +225,7 @@ def plot_soak(soaks: dict[str, Any], folder: Path) -> list[Path]:
         ax.set_ylabel(label)
         ax.legend(fontsize=7)
     ax_log.set_yscale("symlog", linthresh=100)
+    ax_pat.set_ylim(0, 1.45 * ax_pat.get_ylim()[1])  # room for the legend above the lines
     fig.tight_layout()
     path = folder / "soak.png"
     fig.savefig(path, dpi=110)
@@ -247,7 +254,7 @@ def run(options: ReproduceOptions) -> dict[str, Any]:
     parts["sweep_timing"] = _done(out / "sweep-timing.json") or sweep_timing_part(
         out, budget["sweep_runs"], options.jobs)
     if options.figures:
-        plot_soak(parts["soak"], out / "figures")
+        plot_soak(parts["soak"], out / "figures", parts["moves"])
     k, f = parts["kills"], parts["fuzz"]
     parts["headline"] = [
         f"fuzz: {f['total']} calls, {f['failures']} targets with a failure",
