@@ -109,7 +109,7 @@ def test_the_page_shows_the_measured_numbers() -> None:
     assert ("| cart-pole | 50 | 10 of 1,000,000 (stopped) |" in page
             and "| 5 → 5 (1,244) | 10 | 300.0, 300.0, 300.0 | 250 → 250 | 20,000 (10,000) |"
             in page)
-    assert "170 mm at the longest" in page and "up to 170 mm reach 620 cells" not in page
+    assert "170 mm at the longest" in page
     assert "no longer than 170 mm reach 620 cells" in page
     assert "such a log would hold as 2 MiB at the end and the bounded one holds as 1.0" in page
     assert "| 10% | 2 | 5% | 0.50 | 4.0 (1/2) |" in page

@@ -68,7 +68,7 @@ def _soak(soaks: dict[str, Any]) -> list[str]:
                    else "not counted")
         lines.append(
             f"| {name} | {s.get('walk_steps', '?')} | {s['steps']:,}{done} | "
-            f"{s.get('walks', '?')} | {s.get('non_finite', 'not counted')} | "
+            f"{s.get('walks', 0):,} | {s.get('non_finite', 'not counted')} | "
             f"{s.get('past_limits', 'not counted')} | {guards} | "
             f"{b[0]['patterns']} → {b[-1]['patterns']}{reach} | {b[f]['step']:,} | "
             f"{b[0]['rss_mib']:.1f}, {b[f]['rss_mib']:.1f}, {b[-1]['rss_mib']:.1f} | "
@@ -81,9 +81,14 @@ def _moves(moves: dict[str, Any] | None, soaks: dict[str, Any]) -> list[str]:
         return []
     peak = soaks.get("one-peak-clicks", {})
     last = peak["blocks"][-1]["patterns"] if peak.get("blocks") else None
-    held = (f"; the soak's memory ended with {last:,} patterns, of the "
-            f"{peak['click_cells']:,} cells that clicks on moves up to K could reach"
-            if last is not None and peak.get("click_cells") else "")
+    held = ""
+    if last is not None and peak.get("click_cells"):
+        b = peak["blocks"]
+        back = [r for r in b if r["step"] <= b[-1]["step"] - 100_000]
+        grew = (f", {last - back[-1]['patterns']} of them added in its last "
+                f"{b[-1]['step'] - back[-1]['step']:,} steps" if back else "")
+        held = (f"; the soak's memory ended with {last:,} patterns{grew}, of the "
+                f"{peak['click_cells']:,} cells that clicks on moves up to K could reach")
     return [f"Why the one-peak memory holds fewer cells than a click could reach: in the "
             f"soak's first {moves['steps']:,} steps (the same walks, the same seed) the "
             f"{moves['clicks']:,} moves that drew a click were {moves['median']:.0f} mm at "
