@@ -145,6 +145,15 @@ class LearnerConfig:
     """The rate of each cell's baseline, the exponential average of its moves' ΔR."""
     advantage_share: float = 0.3
     """The share of the way a move with positive advantage moves its cell's target."""
+    advantage_ceiling: float = 1.0
+    """The advantage rule's targets stay within ``±advantage_ceiling`` K: below 1, a cell
+    never asks the tanh output for its asymptote, where the networks saturate into a
+    bang-bang controller. 1 clips to K alone."""
+    advantage_undo: bool = False
+    """Whether a move whose ΔR falls short of its cell's baseline moves the cell's target
+    ``advantage_share`` of the way away from itself, the undo of the advantage rule aimed
+    at the reward's ascent in the control rather than at the previous state. False: such a
+    move changes nothing."""
     dither: float = 0.0
     """Standard deviation, as a share of K, of Gaussian noise added to every move (see
     ``dither_when``); 0 (the thesis) adds none. Not in the thesis."""
@@ -210,7 +219,7 @@ class LearnerConfig:
         if self.selection == "advantage" and self.binary_feedback:
             raise UwlInputError("selection='advantage' needs graded feedback, got "
                                 "binary_feedback=True")
-        for name in ("advantage_rate", "advantage_share"):
+        for name in ("advantage_rate", "advantage_share", "advantage_ceiling"):
             if not 0 < getattr(self, name) <= 1:
                 raise UwlInputError(f"{name} must be in (0, 1], got {getattr(self, name)}")
         if not (math.isfinite(self.dither) and self.dither >= 0):
@@ -312,6 +321,7 @@ class LearnerConfig:
 
 
 SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_share",
-                                     "dither", "dither_when")
+                                     "advantage_ceiling", "advantage_undo", "dither",
+                                     "dither_when")
 """The fields of :mod:`uwl.selection`, left out of :meth:`LearnerConfig.to_dict` at their
 defaults."""

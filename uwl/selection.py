@@ -17,6 +17,17 @@ opt-in through :class:`~uwl.config.LearnerConfig`:
   ΔR in place of the temporal-difference error, so the targets climb the reward's ascent
   in the control, towards the one-step greedy controller of the reward: give it a reward
   whose greedy controller stabilises (:func:`uwl.rewards.lyapunov_reward`).
+- **The ceiling** (``advantage_ceiling < 1``): the targets stay within that share of K.
+  A target at K asks the tanh output for its asymptote; its weights then grow until the
+  networks give ±K nearly everywhere, a bang-bang controller that chatters about a set
+  point instead of holding it, or pins the plant at a corner of its box.
+- **The ascent undo** (``advantage_undo``): a dithered move whose ΔR falls short of the
+  baseline, ``A < 0``, moves the target ``advantage_share`` of the way from the move
+  towards the networks' output, the finite-difference ascent of ΔR in the control. It is
+  the undo of rule 8-7 aimed at the reward's ascent rather than at the previous state,
+  which a second-order plant cannot return to in a step. A move that was not dithered
+  says nothing about the ascent, and changes nothing: reflecting it about the cell's
+  target instead pushes every target outwards, and measured, reached no set point.
 - **Dither** (``dither > 0``): Gaussian noise of standard deviation ``dither`` K added to
   every move (``dither_when="always"``) or only after a step whose ΔR was negative
   (``"falling"``: exploring where the reward falls, not only where it is quiet), so that
@@ -44,7 +55,8 @@ class ContinuousSelection:
     ----------
     config
         The learner's configuration; read are ``selection``, ``advantage_rate``,
-        ``advantage_share``, ``dither`` and ``dither_when``.
+        ``advantage_share``, ``advantage_ceiling``, ``advantage_undo``, ``dither`` and
+        ``dither_when``.
     control_limit
         K per control axis: the dither is a share of it, and never leaves it.
     seed
@@ -60,6 +72,8 @@ class ContinuousSelection:
         """Per cell, ``b(x̂)``: the average ΔR of the moves made from it."""
         self.falling = False
         """Whether the last step's ΔR was negative (for ``dither_when="falling"``)."""
+        self.dithered: tuple[FloatArray, FloatArray] | None = None
+        """The last move's control before and after the dither, where it was dithered."""
 
     @property
     def advantage(self) -> bool:
@@ -82,10 +96,13 @@ class ContinuousSelection:
             step whose ΔR was not negative.
         """
         cfg = self.config
+        self.dithered = None
         if cfg.dither <= 0 or (cfg.dither_when == "falling" and not self.falling):
             return y
         noise = self.rng.normal(0.0, cfg.dither, self.limit.size) * self.limit
-        return np.asarray(np.clip(y + noise, -self.limit, self.limit), dtype=np.float64)
+        moved = np.asarray(np.clip(y + noise, -self.limit, self.limit), dtype=np.float64)
+        self.dithered = (np.asarray(y, dtype=np.float64).copy(), moved)
+        return moved
 
     def select(self, memory: TrainingMemory, step: int, y: FloatArray, dR: float,
                cell: Cell) -> list[Update]:
@@ -107,16 +124,27 @@ class ContinuousSelection:
         Returns
         -------
         list of Update
-            The target's change where ``A = ΔR - b(x̂) > 0``; none at a cell's first move
-            (no baseline yet) or where the move did not beat the baseline.
+            The target's change where ``A = ΔR - b(x̂) > 0``, within ``±advantage_ceiling``
+            K; with ``advantage_undo``, also where a dithered move fell short, ``A < 0``
+            (its gain then ``A``); none at a cell's first move (no baseline yet) or else.
         """
         cfg = self.config
         base = self.baselines.get(cell)
         updates: list[Update] = []
+        target = memory.target(cell)
+        share = cfg.advantage_share
+        new: FloatArray | None = None
         if base is not None and dR > base:
-            target = memory.target(cell)
-            share = cfg.advantage_share
             new = y if target is None else target + share * (np.asarray(y) - target)
+        elif (cfg.advantage_undo and base is not None and dR < base and target is not None
+              and self.dithered is not None and np.array_equal(y, self.dithered[1])):
+            # a dithered move fell short of what the cell's output achieves: the reward's
+            # ascent in the control lies from the move towards the output, and beyond
+            out, moved = self.dithered
+            new = target + share * (out - moved)
+        if new is not None and base is not None:
+            ceiling = cfg.advantage_ceiling * self.limit
+            new = np.clip(np.asarray(new, dtype=np.float64), -ceiling, ceiling)
             updates.append(memory.write(step, cell, "advantage", new, dR - base))
         self.baselines[cell] = dR if base is None else base + cfg.advantage_rate * (dR - base)
         return updates
@@ -134,8 +162,11 @@ class ContinuousSelection:
     # -- checkpoints ------------------------------------------------------------------------------
     def state(self) -> dict[str, Any]:
         """The baselines, the fall flag and the generator, as JSON values."""
+        dithered = (None if self.dithered is None
+                    else [v.tolist() for v in self.dithered])
         return {"baselines": [[*cell, b] for cell, b in self.baselines.items()],
-                "falling": self.falling, "rng": self.rng.bit_generator.state}
+                "falling": self.falling, "rng": self.rng.bit_generator.state,
+                "dithered": dithered}
 
     def load(self, state: dict[str, Any]) -> None:
         """Restore what :meth:`state` gave.
@@ -149,6 +180,10 @@ class ContinuousSelection:
                           for row in state["baselines"]}
         self.falling = bool(state["falling"])
         self.rng.bit_generator.state = state["rng"]
+        dithered = state.get("dithered")  # absent from checkpoints written before it
+        self.dithered = (None if dithered is None else
+                         (np.asarray(dithered[0], dtype=np.float64),
+                          np.asarray(dithered[1], dtype=np.float64)))
 
     def __repr__(self) -> str:
         return (f"ContinuousSelection(selection={self.config.selection!r}, "

@@ -45,6 +45,47 @@ def test_advantage_rule_by_hand() -> None:
     assert sel.baselines[CELL] == pytest.approx(0.1016)
 
 
+def test_ceiling_keeps_targets_off_the_tanh_asymptote() -> None:
+    # K = 2, ceiling 0.8: targets within ±1.6
+    mem, sel = memory(), rule(advantage_ceiling=0.8)
+    sel.select(mem, 0, np.array([2.0]), 0.0, CELL)  # b = 0
+    (up,) = sel.select(mem, 1, np.array([2.0]), 0.5, CELL)  # taken whole, then clipped
+    assert up.new_target == pytest.approx((1.6,)) and up.gain == pytest.approx(0.5)
+    # b = 0.1; ΔR 0.3 beats it: 1.6 + 0.3 (-2 - 1.6) = 0.52, inside the ceiling
+    (up,) = sel.select(mem, 2, np.array([-2.0]), 0.3, CELL)
+    assert up.new_target == pytest.approx((0.52,))
+
+
+def test_ascent_undo_moves_the_target_away_from_a_dithered_move_that_fell_short() -> None:
+    mem, sel = memory(), rule(advantage_undo=True, dither=0.5)
+    sel.select(mem, 0, np.array([0.0]), 0.2, CELL)  # b = 0.2
+    sel.select(mem, 1, np.array([1.0]), 0.4, CELL)  # target 1.0; b = 0.24
+    # a move that was not dithered and fell short changes nothing: no ascent is known
+    sel.dithered = None
+    assert sel.select(mem, 2, np.array([0.9]), 0.0, CELL) == []  # b = 0.192
+    # the networks said 0.8, the dither made it 1.4, ΔR 0.1 < b: the ascent is from 1.4
+    # towards 0.8, the target moves 0.3 of that: 1.0 + 0.3 (0.8 - 1.4) = 0.82
+    moved = np.array([1.4])
+    sel.dithered = (np.array([0.8]), moved)
+    (up,) = sel.select(mem, 3, moved, 0.1, CELL)
+    assert up.new_target == pytest.approx((0.82,)) and up.gain == pytest.approx(0.1 - 0.192)
+    # without advantage_undo the same step writes nothing
+    mem2, plain = memory(), rule(dither=0.5)
+    plain.select(mem2, 0, np.array([0.0]), 0.2, CELL)
+    plain.select(mem2, 1, np.array([1.0]), 0.4, CELL)
+    plain.dithered = (np.array([0.8]), moved)
+    assert plain.select(mem2, 3, moved, 0.1, CELL) == []
+
+
+def test_dither_remembers_the_output_it_moved() -> None:
+    sel = rule(dither=0.5)
+    y = np.array([0.3])
+    moved = sel.dither(y)
+    assert sel.dithered is not None
+    assert np.array_equal(sel.dithered[0], y) and np.array_equal(sel.dithered[1], moved)
+    assert rule().dither(y) is y and rule().dithered is None
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.tuples(st.floats(-2, 2), st.floats(-1, 1)), min_size=1, max_size=20),
        st.floats(0.05, 1.0), st.floats(0.05, 1.0))
@@ -78,6 +119,7 @@ def test_dither_is_seeded_clipped_and_waits_for_a_fall() -> None:
 
 @pytest.mark.parametrize("kwargs", [{"selection": "greedy"}, {"dither_when": "never"},
                                     {"advantage_rate": 0.0}, {"advantage_share": 1.5},
+                                    {"advantage_ceiling": 0.0}, {"advantage_ceiling": 1.2},
                                     {"dither": -0.1}, {"dither": float("nan")},
                                     {"selection": "advantage", "binary_feedback": True}])
 def test_config_refuses_bad_selection(kwargs: dict[str, object]) -> None:

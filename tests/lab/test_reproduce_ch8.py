@@ -18,11 +18,14 @@ from uwl.lab.reproduce.ch8_pole import (
     cached_summary,
     foresight_reward,
     greedy_analysis,
+    part_key,
+    reuse_records,
     reuse_sac,
     run_greedy,
     run_lqr,
     run_parts,
     run_uwl,
+    sac_progress,
     uwl_runs,
 )
 
@@ -154,3 +157,47 @@ def test_sac_records_are_read_back_into_the_cache(tmp_path: Path) -> None:
     path.write_text(json.dumps(summary))
     with pytest.raises(UwlInputError, match="no SAC records"):
         reuse_sac(path, tmp_path / "other")
+
+
+def test_a_uwl_record_read_back_is_what_the_protocol_finds_in_its_cache(tmp_path: Path
+                                                                        ) -> None:
+    # a quick record with the key the protocol computes now: its cache lookup takes it
+    rec = {"episodes": 2, "steps": 150, "balanced": True, "falls_before": 1,
+           "steps_to_balance": 150, "longest": 100, "regret_per_step": 0.3,
+           "wall_s": 0.5, "curve": [[0, 50], [1, 100]]}
+    summary = {"quick": True, "episode_steps": 100, "uwl_budget": 300, "sac_budget": 300,
+               "configs": {"AR-adv": {"runs": {"0": rec}}}}
+    path = tmp_path / "old.json"
+    path.write_text(json.dumps(summary))
+    cache = tmp_path / "cache"
+    assert reuse_records(path, cache, ["AR-adv", "AR"], quick=True) == [
+        cache / "seed-0" / "AR-adv.json"]
+    stored = json.loads((cache / "seed-0" / "AR-adv.json").read_text())
+    assert stored["key"] == part_key("AR-adv", True) and stored["steps_before"] == 50
+    found = cached_summary(ReproduceOptions(seeds=1, out=cache, quick=True))
+    adv = found["configs"]["AR-adv"]
+    assert adv["runs"]["0"]["reused_from"] == str(path) and adv["balanced"] == 1
+    text = render(found, {})
+    assert "**Read back**" in text and "*uwl A-R, advantage rule + dither, Lyapunov reward*" \
+        in text
+    # another budget: nothing is read back
+    assert reuse_records(path, tmp_path / "other", ["AR-adv"], quick=False) == []
+
+
+def test_sac_progress_is_read_from_its_file(tmp_path: Path) -> None:
+    folder = tmp_path / "seed-1"
+    folder.mkdir()
+    (folder / "sac-progress.json").write_text(json.dumps(
+        {"seed": 1, "budget": 30_000, "steps": 400, "episodes": 8, "longest": 90,
+         "balanced": False, "regret": 100.0, "wall_s": 12.0, "episode_steps": [50] * 8}))
+    progress = sac_progress(tmp_path, [0, 1])
+    assert list(progress) == ["1"] and progress["1"]["regret_per_step"] == 0.25
+    summary = cached_summary(ReproduceOptions(seeds=2, out=tmp_path))
+    assert summary["sac_progress"] == progress and "sac-progress" not in summary["configs"]
+
+
+def test_part_key_refuses_an_unknown_part() -> None:
+    from uwl import UwlInputError
+
+    with pytest.raises(UwlInputError, match="unknown part"):
+        part_key("nope", quick=True)

@@ -27,7 +27,8 @@ from uwl.lab.reproduce import ReproduceOptions
 DPI = 80
 UWL_ORDER = ("A", "A-no-8-7", "AR", "AR-no-8-7", "AR-faithful", "AR-momentum", "AR-track")
 FORESIGHT_ORDER = ("AR-adv", "AR-adv-track", "AR-lyap", "AR-lyap-dither", "AR-adv-still",
-                   "AR-adv-replace", "AR-adv-falling", "AR-adv-8-10")
+                   "AR-adv-replace", "AR-adv-falling", "AR-adv-8-10", "AR-adv-ceiling",
+                   "AR-adv-ceiling-track")
 CURVE_ORDER = ("AR-adv", "AR-adv-track", "AR-lyap", "AR-lyap-dither", "AR-adv-still",
                "AR-adv-8-10", "AR", "AR-track")
 COLOURS = {"A": "tab:blue", "A-no-8-7": "tab:cyan", "AR": "tab:red", "AR-no-8-7": "tab:orange",
@@ -63,6 +64,41 @@ def _per_step(config: dict[str, Any] | None) -> float | None:
         return None
     runs = config["runs"].values()
     return float(np.median([r["wall_s"] / max(r["steps"], 1) for r in runs]))
+
+
+def _read_back(summary: dict[str, Any]) -> str:
+    """Which rows were read back from an earlier run rather than run with this code."""
+    labels: dict[str, str] = summary["labels"]
+    reused = [name for name, c in summary["configs"].items()
+              if any("reused_from" in r for r in c["runs"].values())]
+    if not reused:
+        return "- **Every row** was run with this code."
+    rerun = [labels[n] for n in summary["configs"] if n not in reused]
+    return ("- **Read back**: for compute, the rows "
+            + "; ".join(f"*{labels[n]}*" for n in reused)
+            + " are the records of the earlier run of this protocol (same code paths, "
+            "plant, starts, episode rules, reward and budget: uwl's runs are seeded end to "
+            "end, and this code gives those records again where rerun), read back with "
+            "`--reuse`/`--reuse-sac` rather than rerun; their curves in the figure are drawn "
+            "from the 40 points stored per run. Run with this code: "
+            + ("; ".join(rerun) if rerun else "none") + ".")
+
+
+def _sac_rerun(summary: dict[str, Any]) -> list[str]:
+    """How far SAC's rerun had got, where one was run
+    (:func:`uwl.lab.reproduce.ch8_pole.sac_progress`)."""
+    progress: dict[str, Any] = summary.get("sac_progress", {})
+    if not progress:
+        return []
+    parts = []
+    for seed, p in sorted(progress.items(), key=lambda kv: int(kv[0])):
+        state = ("balanced, its last episode full" if p["balanced"] else
+                 f"not yet balanced, longest episode {p['longest']:,} steps")
+        parts.append(f"seed {seed}: {p['steps']:,} steps, {p['episodes']} episodes, {state}, "
+                     f"regret per step {p['regret_per_step']:.3f}")
+    return [f"SAC rerun with this code on the same starts, budget "
+            f"{next(iter(progress.values()))['budget']:,} steps, as far as it had got by its "
+            f"last finished episode when this page was written: " + "; ".join(parts) + ".", ""]
 
 
 def _seeds(n: int) -> str:
@@ -253,7 +289,10 @@ def render_foresight(summary: dict[str, Any]) -> list[str]:
         smed = sac["steps_to_balance"]["median"]
         sbefore = sac.get("steps_before", {}).get("median")
         ratio = smed / med
-        add(f"Against SAC on the same starts ({len(sac['seeds'])} seeds): SAC needed a median "
+        reread = any("reused_from" in r for r in sac["runs"].values())
+        add(f"Against SAC on the same starts ({len(sac['seeds'])} seeds"
+            + (", its records read back from the earlier run of this protocol" if reread
+               else "") + "): SAC needed a median "
             f"{smed:,.0f} environment steps to the end of its first full episode, so SAC's "
             f"over uwl's is **{ratio:.2f}**, against the target of 5. On this measure the "
             f"target cannot be met: both counts include the full episode's {full:,} steps, "
@@ -264,6 +303,7 @@ def render_foresight(summary: dict[str, Any]) -> list[str]:
             f"{_fmt(sac['falls_before']['median'])} times before balancing, uwl "
             f"{_fmt(adv['falls_before']['median'])}.")
         add("")
+    lines.extend(_sac_rerun(summary))
     if track:
         tmed = track["steps_to_balance"]["median"]
         tb, th = _held_out(track)
@@ -591,13 +631,8 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
     add("- **With foresight**: the teacher's ΔR is of the Lyapunov reward; the regret, as for "
         "every row, is under (8-10). The advantage rule and dither are "
         "`LearnerConfig` fields, off by default, so every other row and every social plant "
-        "runs as before; the memory, networks and threads are the default ones. SAC's "
-        "records are those of the earlier run of this protocol (same plant, starts, "
-        "episode rules, reward and budget), read back rather than rerun for compute "
-        "(`--reuse-sac`); the environment and walk code have been reorganised since, and "
-        "uwl's own defaults changed (every uwl row here is rerun), so SAC's rows are the "
-        "one part not run with this code. Its curve in the figure is drawn from the 40 "
-        "points stored per run.")
+        "runs as before; the memory, networks and threads are the default ones.")
+    add(_read_back(summary))
     add("- **Tried**: uwl's default (normalised per-pattern steps, probes) against the "
         "thesis's plain backpropagation steps; rule 8-7 on and off; System A and A-R; "
         f"heavy-ball momentum (μ = {MOMENTUM}, untuned) inside both threads, as 8.3.1 "
@@ -606,9 +641,9 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         "linearisation.")
     add("")
     add("Regenerate with `uwl reproduce ch8-pole --seeds 10 --out runs/ch8-pole` (first "
-        "`python -m uwl.lab.reproduce.ch8_pole --reuse-sac docs/pole-balancing.json --only "
-        "sac --seeds 3 --out runs/ch8-pole` to read SAC's records back instead of "
-        "rerunning them), then "
+        "`python -m uwl.lab.reproduce.ch8_pole --reuse docs/pole-balancing.json "
+        "--reuse-parts NAME ... --only lqr --seeds 10 --out runs/ch8-pole` to read some "
+        "rows' records back instead of rerunning them, `--reuse-sac` for SAC's), then "
         "`python -m uwl.lab.docgen.pole --out runs/ch8-pole --seeds 10 "
         "--doc docs/pole-balancing.md --figures docs/figures/pole "
         "--json docs/pole-balancing.json`.")

@@ -72,9 +72,19 @@ def _steps(stats: dict[str, Any]) -> str:
     return f"{stats['median']:,.0f} [{stats['min']:,.0f}, {stats['max']:,.0f}]"
 
 
+def _regret(value: float | None) -> str:
+    return "—" if value is None else f"{value:.3f}"
+
+
+def _ratio(value: float | None, lqr: float | None) -> str:
+    if value is None or lqr is None or lqr <= 0:
+        return "—"
+    return f"{value / lqr:.1f}"
+
+
 def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
     """The page's Markdown; ``figures`` maps a figure to its relative path."""
-    from uwl.lab.reproduce.tracking import RESOLUTION
+    from uwl.lab.reproduce.tracking import CEILING, CEILING_SEEDS, RESOLUTION
 
     results = summary["results"]
     lines: list[str] = []
@@ -106,15 +116,19 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         f"configuration's values were chosen.")
     add("")
     add("| plant | method | seeds | reach and hold | held out | steps to competence "
-        f"| walks held, all | last {summary['last']} walks |")
-    add("|---|---|---|---|---|---|---|---|")
+        f"| walks held, all | last {summary['last']} walks | regret/step | × LQR's |")
+    add("|---|---|---|---|---|---|---|---|---|---|")
     for v in results.values():
+        lqr = results.get(f"{v['plant']}/lqr", {}).get("regret_per_step")
+        regret = v.get("regret_per_step")
         add(f"| {PLANTS[v['plant']]} | {LABELS[v['method']]} | {len(v['seeds'])} | "
             f"{v['competent']} | {v['competent_held_out']} of {v['held_out']} | "
             f"{_steps(v['steps_to_competence'])} | {v['success_rate']:.0%} | "
-            f"{v['last_rate']:.0%} |")
+            f"{v['last_rate']:.0%} | {_regret(regret)} | {_ratio(regret, lqr)} |")
     add("")
-    add("Steps to competence: median [min, max] over the seeds that got there.")
+    add("Steps to competence: median [min, max] over the seeds that got there. Regret per "
+        "step: `Σ (1 - r)` over every step the method ran, divided by those steps, the "
+        "mean over seeds; beside it, that mean over LQR's on the same plant and starts.")
     add("")
     verdicts = []
     for v in results.values():
@@ -138,8 +152,12 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
     add("## What was run")
     add("")
     add("- **uwl, advantage rule + dither**: `LearnerConfig(selection=\"advantage\", "
-        "dither=0.2, dither_when=\"falling\", exploration=1.0)`: the advantage rule of "
-        "`uwl.selection`, Gaussian dither of 0.2 K after a step whose reward fell (none "
+        f"advantage_ceiling={CEILING}, dither=0.2, dither_when=\"falling\", "
+        "exploration=1.0)`: the advantage rule of "
+        f"`uwl.selection` with its targets kept within {CEILING} K (chosen on seeds "
+        f"{CEILING_SEEDS[0]}-{CEILING_SEEDS[-1]} of the pendulum, none of them reported "
+        "here; see [choices](choices.md#set-points-the-advantage-rules-ceiling)), "
+        "Gaussian dither of 0.2 K after a step whose reward fell (none "
         "inside the goal region, where the reward is flat, so holding is not disturbed), "
         "and probes of the whole K where the reward is quiet (a plant pinned at a wall of "
         "its box, whose ΔR is 0 there).")
@@ -150,10 +168,16 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
     sac = [f"{PLANTS[v['plant']].split(' (')[0]} (seeds "
            f"{', '.join(str(x) for x in v['seeds'])})" for v in results.values()
            if v["method"] == "sac"]
+    sac_walks = summary.get("sac_walks", summary["walks"])
     add("- **SAC**: stable-baselines3 defaults, rewarded by the reward's level each step, on "
-        "the same starts, for compute on some plants and seeds only: "
+        "the same starts, for compute on some seeds only: "
         + ("; ".join(sac) if sac else "none in this run")
-        + ". It stops at competence, so its walks after it are not run and its success "
+        + f". For compute too, it runs {sac_walks} walks "
+        f"({sac_walks * summary['steps']:,} steps), "
+        + ("the first of uwl's starts, not all of them: a SAC seed that does not get "
+           "there may have needed more than that budget. "
+           if sac_walks < summary["walks"] else "")
+        + "It stops at competence, so its walks after it are not run and its success "
         "rates count the walks it ran.")
     add(f"- Memory: {RESOLUTION} cells per state axis.")
     add("")

@@ -95,6 +95,9 @@ angle alone, so the reward is graded over the whole region the pole lives in."""
 DITHER = 0.2
 """The dither, a share of K, of the runs with foresight: chosen on seeds 0 and 1 among
 0.05, 0.1 and 0.2."""
+CEILING = 0.8
+"""The advantage rule's ceiling of the set points (:mod:`uwl.lab.reproduce.tracking`),
+tried here as it is, to see whether it hurts the pole."""
 CHOICE_SEEDS = (0, 1)
 """The seeds the values of the runs with foresight were chosen on; the others are held out."""
 
@@ -133,6 +136,11 @@ def foresight_runs() -> list[UwlRun]:
         UwlRun("AR-adv-falling", "uwl A-R, advantage rule + dither after a fall in reward, "
                "Lyapunov reward", replace(adv, dither_when="falling"), "lyapunov"),
         UwlRun("AR-adv-8-10", "uwl A-R, advantage rule + dither, reward (8-10)", adv),
+        UwlRun("AR-adv-ceiling", "uwl A-R, advantage rule within 0.8 K + dither, Lyapunov "
+               "reward", replace(adv, advantage_ceiling=CEILING), "lyapunov"),
+        UwlRun("AR-adv-ceiling-track", "uwl A-R, advantage rule within 0.8 K + dither, "
+               "Lyapunov reward, 4 states on a track", replace(adv, advantage_ceiling=CEILING),
+               "lyapunov", 4),
     ]
 
 
@@ -403,9 +411,12 @@ def run_zero(seed: int, variant: int = 3, episode_steps: int = EPISODE_STEPS,
 
 
 def run_sac(seed: int, variant: int = 3, budget: int = SAC_BUDGET,
-            episode_steps: int = EPISODE_STEPS) -> dict[str, Any]:
+            episode_steps: int = EPISODE_STEPS, progress: Path | None = None
+            ) -> dict[str, Any]:
     """SAC (stable-baselines3 defaults) on ``uwl/CartPoleForce-v0``, rewarded by the level
-    r(x) of (8-10) each step, until its first full episode or ``budget`` steps."""
+    r(x) of (8-10) each step, until its first full episode or ``budget`` steps; after each
+    episode, what it has done so far is written to ``progress`` where given, so that a run
+    stopped for compute still says how far SAC got (:func:`sac_progress`)."""
     import torch
 
     from plants.envs import cart_pole_env
@@ -414,7 +425,18 @@ def run_sac(seed: int, variant: int = 3, budget: int = SAC_BUDGET,
     torch.set_num_threads(1)
     env = cart_pole_env(variant, max_steps=episode_steps, reward="level")  # type: ignore[arg-type]
 
+    start = time.perf_counter()
+
     def done(eps: list[dict[str, Any]]) -> bool:
+        if progress is not None:
+            lengths = [int(e["steps"]) for e in eps]
+            record = {"seed": seed, "budget": budget, "steps": sum(lengths),
+                      "episodes": len(lengths), "longest": max(lengths),
+                      "balanced": bool(eps[-1]["success"]),
+                      "regret": sum(float(e["regret"]) for e in eps),
+                      "wall_s": time.perf_counter() - start, "episode_steps": lengths}
+            progress.parent.mkdir(parents=True, exist_ok=True)
+            atomic_write_bytes(progress, (json.dumps(record) + "\n").encode())
         return bool(eps[-1]["success"])
 
     run = train_sb3("sac", env, budget, seed=seed, stop_when=done, show_progress=False)
@@ -467,40 +489,99 @@ def _cached(path: Path, key: dict[str, Any], work: Callable[[], dict[str, Any]]
 def _task(seed: int, out: Path, part: str, quick: bool) -> dict[str, Any]:
     """Run (or read from the cache) one part of the protocol for one seed."""
     episode = QUICK_EPISODE_STEPS if quick else EPISODE_STEPS
-    budget = QUICK_BUDGET if quick else UWL_BUDGET
     folder = out / f"seed-{seed}"
-    base: dict[str, Any] = {"episode": episode, "quick": quick}
+    key = part_key(part, quick)
+    work: Callable[[], dict[str, Any]]
+    episodes = 2 if quick else GREEDY_EPISODES
     if part in ("lqr-3", "lqr-4"):
-        v = int(part[-1])
-        return _cached(folder / f"{part}.json", {**base, "variant": v},
-                       partial(run_lqr, seed, v, episode))
-    if part == "greedy":
-        return _cached(folder / "greedy.json", base,
-                       partial(run_greedy, seed, 3, episode, 2 if quick else GREEDY_EPISODES))
-    if part == "greedy-lyapunov":
-        return _cached(folder / f"{part}.json", {**base, "scale": LYAPUNOV_SCALE},
-                       partial(run_greedy, seed, 3, episode, 2 if quick else GREEDY_EPISODES,
-                               "lyapunov"))
-    if part == "zero":
-        return _cached(folder / "zero.json", base,
-                       partial(run_zero, seed, 3, episode, 2 if quick else GREEDY_EPISODES))
-    if part == "sac":
+        work = partial(run_lqr, seed, int(part[-1]), episode)
+    elif part == "greedy":
+        work = partial(run_greedy, seed, 3, episode, episodes)
+    elif part == "greedy-lyapunov":
+        work = partial(run_greedy, seed, 3, episode, episodes, "lyapunov")
+    elif part == "zero":
+        work = partial(run_zero, seed, 3, episode, episodes)
+    elif part == "sac":
         try:
             import stable_baselines3  # noqa: F401
         except ImportError:
             return {"skipped": "stable-baselines3 is not installed"}
-        sac_budget = QUICK_BUDGET if quick else SAC_BUDGET
-        return _cached(folder / "sac.json", {**base, "budget": sac_budget},
-                       partial(run_sac, seed, 3, sac_budget, episode))
+        work = partial(run_sac, seed, 3, key["budget"], episode, folder / PROGRESS_FILE)
+    else:
+        runs = {r.name: r for r in uwl_runs() + foresight_runs()}
+        run = runs["AR" if part == "AR-track" else part]
+        work = partial(run_uwl, run, seed, key["variant"], key["budget"], episode)
+    return _cached(folder / f"{part}.json", key, work)
+
+
+def part_key(part: str, quick: bool) -> dict[str, Any]:
+    """The cache key of one part for one seed: what its result depends on.
+
+    Parameters
+    ----------
+    part
+        A part's name as :func:`_part_runs` gives it (``"sac"``, ``"lqr-3"``, ``"AR-adv"``).
+    quick
+        Whether the run is quick.
+
+    Returns
+    -------
+    dict
+        The key its cache file holds.
+    """
+    base: dict[str, Any] = {"episode": QUICK_EPISODE_STEPS if quick else EPISODE_STEPS,
+                            "quick": quick}
+    if part in ("lqr-3", "lqr-4"):
+        return {**base, "variant": int(part[-1])}
+    if part in ("greedy", "zero"):
+        return base
+    if part == "greedy-lyapunov":
+        return {**base, "scale": LYAPUNOV_SCALE}
+    if part == "sac":
+        return {**base, "budget": QUICK_BUDGET if quick else SAC_BUDGET}
     runs = {r.name: r for r in uwl_runs() + foresight_runs()}
+    if part != "AR-track" and part not in runs:
+        raise UwlInputError(f"unknown part {part!r}")
     run = runs["AR" if part == "AR-track" else part]
-    variant = 4 if part == "AR-track" else run.variant
-    key = {**base, "budget": budget, "config": run.config.to_dict(), "variant": variant,
+    key = {**base, "budget": QUICK_BUDGET if quick else UWL_BUDGET,
+           "config": run.config.to_dict(), "variant": 4 if part == "AR-track" else run.variant,
            "stop": STOP_RULE}
     if run.reward != "8-10":
         key.update({"reward": run.reward, "scale": LYAPUNOV_SCALE})
-    return _cached(folder / f"{part}.json", key,
-                   partial(run_uwl, run, seed, variant, budget, episode))
+    return key
+
+
+PROGRESS_FILE = "sac-progress.json"
+"""Where a SAC run writes how far it has got, in its seed's cache folder."""
+
+
+def sac_progress(out: Path, seeds: list[int]) -> dict[str, Any]:
+    """How far each seed's SAC run had got by its last finished episode, from the files
+    :func:`run_sac` writes: the runs done now, whether or not they ended.
+
+    Parameters
+    ----------
+    out
+        The cache folder.
+    seeds
+        The seeds to look for.
+
+    Returns
+    -------
+    dict
+        Per seed (as a string) the steps, episodes, longest episode, whether the last
+        episode was full, and the regret per step so far.
+    """
+    found: dict[str, Any] = {}
+    for seed in seeds:
+        path = out / f"seed-{seed}" / PROGRESS_FILE
+        if not path.exists():
+            continue
+        rec = json.loads(path.read_text())
+        found[str(seed)] = {k: rec[k] for k in ("steps", "episodes", "longest", "balanced",
+                                                  "budget", "wall_s")}
+        found[str(seed)]["regret_per_step"] = rec["regret"] / max(rec["steps"], 1)
+    return found
 
 
 PARTS = ("lqr", "greedy", "uwl", "faithful", "momentum", "track", "foresight", "sac")
@@ -567,18 +648,59 @@ def reuse_sac(summary_json: Path, out: Path, quick: bool = False) -> list[Path]:
             or bool(data.get("quick")) != quick):
         raise UwlInputError(f"{summary_json}: no SAC records for {episode}-step episodes "
                             f"and a {budget}-step budget")
+    return reuse_records(summary_json, out, ["sac"], quick)
+
+
+def reuse_records(summary_json: Path, out: Path, parts: list[str], quick: bool = False
+                  ) -> list[Path]:
+    """Write the per-seed records of ``parts`` from an earlier run's summary into the cache.
+
+    The parts' code, starts, episode rules and budgets are this protocol's, so a rerun
+    gives the same records (uwl's are seeded end to end); each is marked ``reused_from``
+    and keeps its stored curve (at most 40 points) in place of every episode's length. A
+    seed already in the cache is left as it is, and so is a part whose earlier run had
+    another episode length or budget.
+
+    Parameters
+    ----------
+    summary_json
+        The compact summary an earlier run wrote (``docs/pole-balancing.json``).
+    out
+        The cache folder.
+    parts
+        The parts' names (``"sac"``, ``"AR-adv"``, ``"greedy"``, ...).
+    quick
+        Whether the cache is a quick run's.
+
+    Returns
+    -------
+    list of Path
+        The cache files written.
+    """
+    data = json.loads(Path(summary_json).read_text())
+    episode = QUICK_EPISODE_STEPS if quick else EPISODE_STEPS
+    if data.get("episode_steps") != episode or bool(data.get("quick")) != quick:
+        return []
     written: list[Path] = []
-    for seed, rec in sac["runs"].items():
-        path = out / f"seed-{seed}" / "sac.json"
-        if path.exists():
+    for part in parts:
+        config = data.get("configs", {}).get(part)
+        if not config:
             continue
-        key = {"episode": episode, "quick": quick, "budget": budget}
-        record = {**rec, "episode_steps": [], "reused_from": str(summary_json)}
-        record.setdefault("steps_before", (rec["steps_to_balance"] - rec["longest"])
-                          if rec["balanced"] else None)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_bytes(path, (json.dumps({"key": key, **record}) + "\n").encode())
-        written.append(path)
+        field, budget = (("sac_budget", SAC_BUDGET) if part == "sac"
+                         else ("uwl_budget", UWL_BUDGET))
+        if data.get(field) != (QUICK_BUDGET if quick else budget):
+            continue
+        key = part_key(part, quick)
+        for seed, rec in config["runs"].items():
+            path = out / f"seed-{seed}" / f"{part}.json"
+            if path.exists():
+                continue
+            record = {**rec, "episode_steps": [], "reused_from": str(summary_json)}
+            record.setdefault("steps_before", (rec["steps_to_balance"] - rec["longest"])
+                              if rec["balanced"] else None)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            atomic_write_bytes(path, (json.dumps({"key": key, **record}) + "\n").encode())
+            written.append(path)
     return written
 
 
@@ -596,7 +718,11 @@ def run_parts(options: ReproduceOptions, parts: tuple[str, ...] = PARTS) -> dict
         task = partial(_task, out=options.out, part=name, quick=options.quick)
         for seed, res in zip(seeds, map_seeds(task, seeds, options.jobs), strict=True):
             per_seed[seed][name] = res
-    return summarise(per_seed, options.quick)
+    summary = summarise(per_seed, options.quick)
+    progress = sac_progress(options.out, options.seed_list)
+    if progress:
+        summary["sac_progress"] = progress
+    return summary
 
 
 def cached_summary(options: ReproduceOptions) -> dict[str, Any]:
@@ -606,10 +732,16 @@ def cached_summary(options: ReproduceOptions) -> dict[str, Any]:
         folder = options.out / f"seed-{seed}"
         per_seed[seed] = {}
         for path in sorted(folder.glob("*.json")) if folder.exists() else []:
+            if path.name == PROGRESS_FILE:
+                continue
             data = json.loads(path.read_text())
             if data.get("key", {}).get("quick") == options.quick:
                 per_seed[seed][path.stem] = data
-    return summarise(per_seed, options.quick)
+    summary = summarise(per_seed, options.quick)
+    progress = sac_progress(options.out, options.seed_list)
+    if progress:
+        summary["sac_progress"] = progress
+    return summary
 
 
 def _stats(values: list[float]) -> dict[str, float | int | None]:
@@ -686,12 +818,19 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--reuse-sac", type=Path, default=None,
                         help="read SAC's records from an earlier run's summary JSON")
+    parser.add_argument("--reuse", type=Path, default=None,
+                        help="read the records of --reuse-parts from an earlier run's "
+                        "summary JSON")
+    parser.add_argument("--reuse-parts", nargs="+", default=[])
     args = parser.parse_args(argv)
     options = ReproduceOptions(seeds=args.seeds, first_seed=args.first_seed, out=args.out,
                                jobs=args.jobs, quick=args.quick, figures=False)
     if args.reuse_sac is not None:
         for path in reuse_sac(args.reuse_sac, args.out, args.quick):
             print(f"read SAC's record into {path}")
+    if args.reuse is not None:
+        for path in reuse_records(args.reuse, args.out, args.reuse_parts, args.quick):
+            print(f"read a record into {path}")
     summary = run_parts(options, tuple(args.only))
     for line in summary["headline"]:
         print(line)

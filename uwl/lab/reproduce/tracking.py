@@ -30,6 +30,7 @@ import numpy as np
 
 from uwl.config import LearnerConfig
 from uwl.controller import Controller
+from uwl.errors import UwlInputError
 from uwl.lab.parallel import map_seeds
 from uwl.lab.reproduce import ReproduceOptions
 from uwl.teacher import RewardTeacher
@@ -53,15 +54,28 @@ pendulum); the others are held out."""
 METHODS = ("uwl-advantage", "uwl-default", "lqr", "sac")
 SAC_SEEDS = 3
 """SAC runs on the first seeds only (compute: several times uwl's per step)."""
+SAC_WALKS = 20
+"""SAC's walks per run, the first this many of the learner's starts: half uwl's budget
+(4,000 steps), still more than uwl's slowest competent seed needed (compute: SAC costs
+about 0.04 s a step on one core)."""
 QUICK_WALKS = 3
 QUICK_STEPS = 30
 
 
+CEILING = 0.8
+"""The advantage rule's ceiling, a share of K: the speed hindsight's targets keep for the
+same reason (:data:`uwl.learner.HINDSIGHT_SPEED`), chosen against 0.6 and 1 (none) on
+the pendulum's seeds :data:`CEILING_SEEDS`, none of them reported."""
+CEILING_SEEDS = tuple(range(10, 18))
+"""The seeds the ceiling was chosen on."""
+
+
 def advantage_config() -> LearnerConfig:
-    """uwl's configuration for set points: the advantage rule, dither of 0.2 K after a
-    step whose reward fell, probes of the whole K where the plant is pinned at a wall."""
-    return replace(LearnerConfig(), selection="advantage", dither=0.2,
-                   dither_when="falling", exploration=1.0)
+    """uwl's configuration for set points: the advantage rule with its targets kept within
+    0.8 K, dither of 0.2 K after a step whose reward fell, probes of the whole K where the
+    plant is pinned at a wall."""
+    return replace(LearnerConfig(), selection="advantage", advantage_ceiling=CEILING,
+                   dither=0.2, dither_when="falling", exploration=1.0)
 
 
 def competence(successes: list[bool], run: int = RUN) -> int | None:
@@ -86,7 +100,8 @@ def competence(successes: list[bool], run: int = RUN) -> int | None:
 
 
 def run_set_point(name: str, method: str, seed: int, walks: int = WALKS,
-                  steps: int = STEPS) -> dict[str, Any]:
+                  steps: int = STEPS, config: LearnerConfig | None = None,
+                  resolution: int = RESOLUTION) -> dict[str, Any]:
     """One run: ``method`` on the set point ``name`` for ``seed``.
 
     Parameters
@@ -99,11 +114,17 @@ def run_set_point(name: str, method: str, seed: int, walks: int = WALKS,
         Seeds the learner and the starts.
     walks, steps
         The budget.
+    config
+        For the uwl methods, the learner's configuration in place of the method's own
+        (to measure a variant of it, :func:`main`).
+    resolution
+        Memory cells per state axis.
 
     Returns
     -------
     dict
-        Successes per walk, competence, steps to it, the last walks' success rate.
+        Successes per walk, competence, steps to it, the last walks' success rate, the
+        regret per step.
     """
     from plants.dynamic import LQR_R, SET_POINTS, TIME_STEP
     from uwl.learner import Learner
@@ -117,8 +138,9 @@ def run_set_point(name: str, method: str, seed: int, walks: int = WALKS,
     if method == "lqr":
         controller = lqr_controller(plant, sp.Q, [[LQR_R]], TIME_STEP, x0=sp.goal, y0=sp.hold)
     else:
-        cfg = advantage_config() if method == "uwl-advantage" else LearnerConfig()
-        controller = Learner(plant, cfg, seed=seed, resolution=RESOLUTION)
+        cfg = config if config is not None else (
+            advantage_config() if method == "uwl-advantage" else LearnerConfig())
+        controller = Learner(plant, cfg, seed=seed, resolution=resolution)
     protocol = WalkProtocol(walks=walks, steps=steps, slope_starts=walks,
                             hold=min(HOLD, steps))
     start = time.perf_counter()
@@ -128,7 +150,10 @@ def run_set_point(name: str, method: str, seed: int, walks: int = WALKS,
     return {"successes": ok, "competent_at": first,
             "steps_to_competence": (sum(w.steps for w in results[:first])
                                     if first is not None else None),
-            "last_rate": float(np.mean(ok[-LAST:])), "wall_s": time.perf_counter() - start}
+            "last_rate": float(np.mean(ok[-LAST:])),
+            "regret_per_step": sum(w.regret for w in results) / max(sum(w.steps for w in
+                                                                        results), 1),
+            "wall_s": time.perf_counter() - start}
 
 
 def _run_sac(plant: Any, seed: int, walks: int, steps: int) -> dict[str, Any]:
@@ -152,7 +177,10 @@ def _run_sac(plant: Any, seed: int, walks: int, steps: int) -> dict[str, Any]:
     return {"successes": ok, "competent_at": first,
             "steps_to_competence": (sum(int(e["steps"]) for e in run.episodes[:first])
                                     if first is not None else None),
-            "last_rate": float(np.mean(ok[-LAST:])) if ok else 0.0, "wall_s": run.wall_s,
+            "last_rate": float(np.mean(ok[-LAST:])) if ok else 0.0,
+            "regret_per_step": (sum(float(e["regret"]) for e in run.episodes)
+                                / max(sum(int(e["steps"]) for e in run.episodes), 1)),
+            "wall_s": run.wall_s,
             "stopped_at_competence": True}
 
 
@@ -162,6 +190,11 @@ def _sac_installed() -> bool:
     except ImportError:
         return False
     return True
+
+
+def _walks(method: str, walks: int, quick: bool) -> int:
+    """The walks ``method`` runs: SAC's fewer (:data:`SAC_WALKS`) but in a quick run."""
+    return min(walks, SAC_WALKS) if method == "sac" and not quick else walks
 
 
 def _task(seed: int, out: Path, quick: bool) -> dict[str, Any]:
@@ -178,14 +211,15 @@ def _task(seed: int, out: Path, quick: bool) -> dict[str, Any]:
                                     or (quick and name != "dc-motor")):
                 continue  # a quick run checks SAC's path on one plant
             path = out / f"seed-{seed}" / f"{name}-{method}.json"
-            key = {"walks": walks, "steps": steps, "quick": quick, "method": method,
+            n = _walks(method, walks, quick)
+            key = {"walks": n, "steps": steps, "quick": quick, "method": method,
                    "resolution": RESOLUTION}
             if path.exists():
                 data = json.loads(path.read_text())
                 if data.get("key") == key:
                     found[f"{name}/{method}"] = data
                     continue
-            data = {"key": key, **run_set_point(name, method, seed, walks, steps)}
+            data = {"key": key, **run_set_point(name, method, seed, n, steps)}
             path.parent.mkdir(parents=True, exist_ok=True)
             atomic_write_bytes(path, (json.dumps(data) + "\n").encode())
             found[f"{name}/{method}"] = data
@@ -218,11 +252,16 @@ def summarise(per_seed: dict[int, dict[str, Any]], quick: bool) -> dict[str, Any
                 "success_rate": float(np.mean([np.mean(r["successes"])
                                                for r in recs.values()])),
                 "last_rate": float(np.mean([r["last_rate"] for r in recs.values()])),
+                "regret_per_step": (float(np.mean([r["regret_per_step"]
+                                                   for r in recs.values()]))
+                                    if all("regret_per_step" in r for r in recs.values())
+                                    else None),
                 "runs": {str(s): {k: v for k, v in r.items() if k != "key"}
                          for s, r in recs.items()},
             }
     return {"quick": quick, "walks": QUICK_WALKS if quick else WALKS,
             "steps": QUICK_STEPS if quick else STEPS, "hold": HOLD, "run": RUN, "last": LAST,
+            "sac_walks": QUICK_WALKS if quick else SAC_WALKS,
             "choice_seeds": list(CHOICE_SEEDS), "results": table,
             "headline": [f"{v['plant']}, {v['method']}: {v['competent']}/{len(v['seeds'])} "
                          f"seeds reach and hold the goal" for v in table.values()]}
@@ -258,7 +297,7 @@ def cached_summary(options: ReproduceOptions) -> dict[str, Any]:
                 data = json.loads(path.read_text())
                 key = data.get("key", {})
                 if (key.get("walks"), key.get("steps"), key.get("quick")) == (
-                        walks, steps, options.quick):
+                        _walks(method, walks, options.quick), steps, options.quick):
                     per_seed[seed][f"{name}/{method}"] = data
     return summarise(per_seed, options.quick)
 
@@ -274,3 +313,50 @@ def set_points(options: ReproduceOptions) -> dict[str, Any]:
 PROTOCOL_FUNCTIONS: dict[str, Callable[[ReproduceOptions], dict[str, Any]]] = {
     "set-points": set_points,
 }
+
+
+def _variant(settings: list[str]) -> LearnerConfig:
+    """:func:`advantage_config` with ``FIELD=VALUE`` settings applied."""
+    cfg = advantage_config()
+    for item in settings:
+        field, _, text = item.partition("=")
+        if not hasattr(cfg, field) or not text:
+            raise UwlInputError(f"expected FIELD=VALUE with a LearnerConfig field, got "
+                                f"{item!r}")
+        current = getattr(cfg, field)
+        value: Any = (text.lower() in ("1", "true") if isinstance(current, bool)
+                      else type(current)(text))
+        cfg = replace(cfg, **{field: value})
+    return cfg
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Measure a variant of the advantage configuration on one plant, one JSON line a seed:
+    ``python -m uwl.lab.reproduce.tracking --plant pendulum-upright --first-seed 10
+    --seeds 8 --set advantage_ceiling=0.8``, the lines of ``docs/measurements/``."""
+    import argparse
+    import json
+
+    from plants.dynamic import SET_POINTS
+
+    parser = argparse.ArgumentParser(description="Measure a variant on one set point.")
+    parser.add_argument("--plant", choices=sorted(SET_POINTS), default="pendulum-upright")
+    parser.add_argument("--first-seed", type=int, default=10)
+    parser.add_argument("--seeds", type=int, default=8)
+    parser.add_argument("--set", nargs="*", default=[], metavar="FIELD=VALUE")
+    parser.add_argument("--resolution", type=int, default=RESOLUTION)
+    parser.add_argument("--walks", type=int, default=WALKS)
+    parser.add_argument("--steps", type=int, default=STEPS)
+    args = parser.parse_args(argv)
+    cfg = _variant(args.set)
+    for seed in range(args.first_seed, args.first_seed + args.seeds):
+        rec = run_set_point(args.plant, "uwl-advantage", seed, args.walks, args.steps,
+                            config=cfg, resolution=args.resolution)
+        print(json.dumps({"plant": args.plant, "seed": seed, "set": args.set,
+                          "resolution": args.resolution, "competent_at": rec["competent_at"],
+                          "walks_held": int(sum(rec["successes"])),
+                          "last_rate": rec["last_rate"]}), flush=True)
+
+
+if __name__ == "__main__":
+    main()
