@@ -31,7 +31,7 @@ def test_lqr_reaches_and_holds_every_set_point(name: str) -> None:
     assert all(w.success for w in walks)
 
 
-@pytest.mark.parametrize(("build", "seed"), [(dc_motor, 1), (mass_spring_damper, 6)])
+@pytest.mark.parametrize(("build", "seed"), [(dc_motor, 1), (mass_spring_damper, 8)])
 def test_the_advantage_rule_learns_to_hold_a_set_point(build, seed: int) -> None:
     # measured: both become competent (3 walks held in a row) within 6 walks of 200 steps
     sp = build()

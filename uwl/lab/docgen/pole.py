@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from uwl.checkpoint import atomic_write_bytes
 from uwl.lab.reproduce import ReproduceOptions
@@ -29,12 +30,12 @@ UWL_ORDER = ("A", "A-no-8-7", "AR", "AR-no-8-7", "AR-faithful", "AR-momentum", "
 FORESIGHT_ORDER = ("AR-adv", "AR-adv-track", "AR-lyap", "AR-lyap-dither", "AR-adv-still",
                    "AR-adv-replace", "AR-adv-falling", "AR-adv-8-10", "AR-adv-ceiling",
                    "AR-adv-ceiling-track")
-CURVE_ORDER = ("AR-adv", "AR-adv-track", "AR-lyap", "AR-lyap-dither", "AR-adv-still",
-               "AR-adv-8-10", "AR", "AR-track")
+CURVE_ORDER = ("AR-adv", "AR-adv-track", "AR-adv-ceiling", "AR-lyap", "AR-lyap-dither",
+               "AR-adv-still", "AR-adv-8-10", "AR", "AR-track")
 COLOURS = {"A": "tab:blue", "A-no-8-7": "tab:cyan", "AR": "tab:red", "AR-no-8-7": "tab:orange",
            "AR-faithful": "tab:purple", "AR-momentum": "tab:pink", "AR-track": "tab:brown",
            "sac": "tab:green", "greedy": "tab:gray", "AR-adv": "tab:olive",
-           "AR-adv-track": "tab:olive"}
+           "AR-adv-track": "tab:olive", "AR-adv-ceiling": "tab:olive"}
 
 
 def _fmt(value: float | None, digits: int = 0) -> str:
@@ -90,15 +91,37 @@ def _sac_rerun(summary: dict[str, Any]) -> list[str]:
     progress: dict[str, Any] = summary.get("sac_progress", {})
     if not progress:
         return []
+    earlier = summary["configs"].get("sac", {}).get("runs", {})
     parts = []
     for seed, p in sorted(progress.items(), key=lambda kv: int(kv[0])):
         state = ("balanced, its last episode full" if p["balanced"] else
                  f"not yet balanced, longest episode {p['longest']:,} steps")
-        parts.append(f"seed {seed}: {p['steps']:,} steps, {p['episodes']} episodes, {state}, "
-                     f"regret per step {p['regret_per_step']:.3f}")
-    return [f"SAC rerun with this code on the same starts, budget "
-            f"{next(iter(progress.values()))['budget']:,} steps, as far as it had got by its "
-            f"last finished episode when this page was written: " + "; ".join(parts) + ".", ""]
+        part = (f"seed {seed}: {p['steps']:,} steps, {p['episodes']} episodes, {state}, "
+                f"regret per step {p['regret_per_step']:.3f}")
+        old = earlier.get(seed)
+        if old and old.get("balanced") and not p["balanced"]:
+            same = (p["episodes"] == old["falls_before"]
+                    and p["steps"] == old.get("steps_before"))
+            part += (f" (the earlier record's {old['falls_before']} falls and "
+                     f"{old['steps_before']:,} steps exactly: so far the same run as the "
+                     f"earlier one, whose next episode was its first full one)" if same else
+                     f" (the earlier record: {old['falls_before']} falls, "
+                     f"{old['steps_before']:,} steps before its full episode)")
+        parts.append(part)
+    text = (f"SAC rerun with this code on the same starts, budget "
+            f"{next(iter(progress.values()))['budget']:,} steps, on as many seeds as two "
+            f"shared cores allowed, as far as it had got by its last finished episode when "
+            f"this page was written (a run this slow was stopped there): "
+            + "; ".join(parts) + ".")
+    adv = summary["configs"].get("AR-adv")
+    before = adv.get("steps_before", {}).get("median") if adv else None
+    open_runs = [p["steps"] for p in progress.values() if not p["balanced"]]
+    if open_runs and before:
+        least = min(open_runs)
+        text += (f" Where a rerun had not balanced, SAC's steps before its first full "
+                 f"episode are at least the {least:,} it had run: at least "
+                 f"{least / max(before, 1):.1f} times uwl's median {before:,.0f}.")
+    return [text, ""]
 
 
 def _seeds(n: int) -> str:
@@ -150,6 +173,7 @@ def plot_curves(summary: dict[str, Any], path: Path, window: int = 25) -> Path:
         ax.set_yscale("log")
         ax.set_ylim(5, full * 1.5)
         ax.set_xlim(0, xmax)
+        ax.xaxis.set_major_locator(MaxNLocator(4))
         title = f"{summary['labels'][name]} ({len(configs[name]['seeds'])} seeds)"
         ax.set_title(textwrap.fill(title, 44), fontsize=7)
         if k % cols == 0:
@@ -251,7 +275,7 @@ def _foresight_row(name: str, c: dict[str, Any], labels: dict[str, str],
 
 def render_foresight(summary: dict[str, Any]) -> list[str]:
     """The section on the runs with foresight: the verdict, the parts one by one."""
-    from uwl.lab.reproduce.ch8_pole import CHOICE_SEEDS, DITHER, LYAPUNOV_SCALE
+    from uwl.lab.reproduce.ch8_pole import CEILING, CHOICE_SEEDS, DITHER, LYAPUNOV_SCALE
 
     configs: dict[str, Any] = summary["configs"]
     labels: dict[str, str] = summary["labels"]
@@ -313,6 +337,22 @@ def render_foresight(summary: dict[str, Any]) -> list[str]:
             f"out: {tb} of {th})"
             + (f", after a median {tmed:,.0f} environment steps." if tmed is not None
                else "."))
+        add("")
+    ceiling, ceiling_track = configs.get("AR-adv-ceiling"), configs.get("AR-adv-ceiling-track")
+    if ceiling:
+        cmed = ceiling["steps_to_balance"]["median"]
+        add(f"With the advantage rule's targets kept within {CEILING:g} K (`advantage_ceiling`, "
+            f"chosen on the set points' pendulum, seeds none of which are these; see "
+            f"[choices](choices.md#set-points-the-advantage-rules-ceiling)), the same "
+            f"configuration balanced on {ceiling['balanced']} of {len(ceiling['seeds'])} "
+            f"seeds"
+            + (f" (median {cmed:,.0f} environment steps, "
+               f"{ceiling['steps_before']['median']:,.0f} before the first full episode)"
+               if cmed is not None else "")
+            + (f", and on the track on {ceiling_track['balanced']} of "
+               f"{len(ceiling_track['seeds'])}" if ceiling_track else "")
+            + ": the ceiling does not hurt the pole. The answer above stays with the "
+            "configuration chosen on the pole's own seeds.")
         add("")
     lqr = configs.get("lqr-3")
     lqr_regret = lqr["regret_per_step"]["median"] if lqr else None

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from uwl.checkpoint import atomic_write_bytes
 
@@ -50,6 +51,8 @@ def plot_successes(summary: dict[str, Any], path: Path) -> Path:
                                  for k in sorted(runs, key=int)])
                 ax.imshow(grid, cmap="Greys", vmin=0, vmax=1, aspect="auto",
                           interpolation="nearest")
+                ax.yaxis.set_major_locator(MaxNLocator(nbins=10, integer=True, min_n_ticks=1))
+                ax.set_ylim(len(grid) - 0.5, -0.5)
             else:
                 ax.text(0.5, 0.5, "not run", ha="center", va="center", fontsize=8)
                 ax.set_xticks([])
@@ -146,6 +149,26 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
             "Holding is not yet every walk's: after competence some walks still fail (the "
             "last walks' rates above), where LQR holds every one.")
         add("")
+    sac_walks = int(summary.get("sac_walks", summary["walks"]))
+    against = []
+    for v in results.values():
+        if v["method"] != "sac":
+            continue
+        uwl = results.get(f"{v['plant']}/uwl-advantage")
+        if uwl is None:
+            continue
+        seeds = [str(x) for x in v["seeds"]]
+        within = sum(1 for x in seeds if x in uwl["runs"]
+                     and uwl["runs"][x]["competent_at"] is not None
+                     and uwl["runs"][x]["competent_at"] + summary["run"] <= sac_walks)
+        against.append(f"{PLANTS[v['plant']].split(' (')[0]}: SAC {v['competent']} of "
+                       f"{len(seeds)} seeds, uwl {within} of those {len(seeds)} within the same "
+                       f"walks")
+    if against:
+        add(f"Against SAC, on the seeds SAC ran and within its {sac_walks} walks "
+            f"({sac_walks * summary['steps']:,} steps; competence counted the same way): "
+            + "; ".join(against) + ".")
+        add("")
     if "successes" in figures:
         add(f"![Walks that held the goal]({figures['successes']})")
         add("")
@@ -168,7 +191,6 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
     sac = [f"{PLANTS[v['plant']].split(' (')[0]} (seeds "
            f"{', '.join(str(x) for x in v['seeds'])})" for v in results.values()
            if v["method"] == "sac"]
-    sac_walks = summary.get("sac_walks", summary["walks"])
     add("- **SAC**: stable-baselines3 defaults, rewarded by the reward's level each step, on "
         "the same starts, for compute on some seeds only: "
         + ("; ".join(sac) if sac else "none in this run")
