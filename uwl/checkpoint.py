@@ -25,6 +25,7 @@ from typing import Any, Protocol, TypeVar
 import numpy as np
 import torch
 
+from uwl.checks import FloatArray
 from uwl.archive import read_archive
 from uwl.config import LearnerConfig
 from uwl.errors import UwlInputError
@@ -140,6 +141,9 @@ class Checkpointed(Protocol):
     window: deque[Visit]
     path: deque[tuple[Move, float]]
     selection: ContinuousSelection | None
+    level: float
+    best: float
+    walk_end: FloatArray | None
 
 
 L = TypeVar("L", bound=Checkpointed)
@@ -211,6 +215,10 @@ def learner_state(learner: Checkpointed, teacher: Teacher | None = None) -> Stat
         "probe_remaining": prober.remaining,
         "probe_lost": prober.lost,
         "probe_fails": [[*cell, n] for cell, n in prober.fails.items()],
+        "probe_walled": None if prober.walled is None else list(prober.walled),
+        "walk_level": learner.level,
+        "walk_best": learner.best,
+        "walk_last": None if learner.walk_end is None else learner.walk_end.tolist(),
         "rng": prober.rng.bit_generator.state,
         "window_steps": [visit.step for visit in learner.window],
         "path_steps": [move.step for move, _ in learner.path],
@@ -389,6 +397,21 @@ def check_content(meta: dict[str, Any], arrays: dict[str, np.ndarray],
     _whole("seed", meta.get("seed"))
     _whole("quiet", meta.get("quiet"))
     _whole("probe_turn", meta.get("probe_turn"))
+    walled = meta.get("probe_walled")
+    if walled is not None and (not isinstance(walled, list) or len(walled) != n):
+        raise UwlInputError(f"probe_walled is {walled!r}, expected null or a block of {n} "
+                            "indices")
+    for v in walled or []:
+        _whole("a probe_walled index", v)
+    for key in ("walk_level", "walk_best"):
+        v = meta.get(key, 0.0)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise UwlInputError(f"{key} is {v!r}, expected a finite number")
+    last = meta.get("walk_last")
+    if last is not None and (not isinstance(last, list) or len(last) != n or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+            for v in last)):
+        raise UwlInputError(f"walk_last is {last!r}, expected null or a state of {n} numbers")
     h = config.hidden
     shapes = {"W1": (m, h, n), "b1": (m, h), "W2": (m, h), "b2": (m,)}
     expected = {f"net_{k}" for k in shapes} | {"window_states", "torch_rng"}
@@ -514,6 +537,12 @@ def _restore(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: Plant,
     prober.held = None if held is None else np.array(held, dtype=np.float64)
     prober.remaining = int(meta.get("probe_remaining", 0))
     prober.lost = bool(meta.get("probe_lost", True))
+    learner.level = float(meta.get("walk_level", 0.0))  # before hold_best: a new walk
+    learner.best = float(meta.get("walk_best", 0.0))
+    last = meta.get("walk_last")
+    learner.walk_end = None if last is None else np.array(last, dtype=np.float64)
+    walled = meta.get("probe_walled")  # a checkpoint from before wall probes holds none
+    prober.walled = None if walled is None else tuple(int(v) for v in walled)
     prober.fails = {tuple(int(v) for v in row[:-1]): int(row[-1])
                     for row in meta["probe_fails"]}
     prober.rng.bit_generator.state = meta["rng"]

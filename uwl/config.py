@@ -125,6 +125,28 @@ class LearnerConfig:
     """Memory cells per side of the blocks that share a probe wait: a probe round that
     found nothing makes the whole block wait longer, so that a top step spread over many
     cells is not probed afresh in each. 1 gives every cell its own wait. Not in the thesis."""
+    wall_probe: bool = False
+    """A move the plant did not make is a wall: where the plant's model ``g`` says the
+    state moves at least a quarter of a memory cell and it moved less than half as far
+    along that way, the probe wait of the state's block starts afresh and the walk counts
+    as having gained no reward yet, so the next probe is an excursion away from the wall.
+    Without it, a field that drives the state into a wall from a flat area holds it there
+    once the block's wait has backed off to its longest. Not in the thesis."""
+    target_limit: float = 1.0
+    """Every target the memory is given is clipped to this share of K: below 1 the
+    networks' tanh outputs are never asked for their asymptote, where they no longer
+    learn, so that a field learnt fast in one place can still be turned in another.
+    1 keeps targets whole, as the thesis does. Not in the thesis."""
+    hold_best: bool = False
+    """A move that loses reward from the best reward its walk has reached (above where the
+    walk began) gives the state it left, by rule 8-7's comparison, the control that keeps
+    it there, ``h(x, 0)`` (:meth:`uwl.memory.TrainingMemory.hold`): a top step narrower
+    than the field's moves is then held rather than crossed, since no rule gives the top
+    itself a target otherwise. Needs ``h``. Not in the thesis."""
+    excursion_growth: bool = False
+    """An excursion (``probe_steps > 1``) is held for one more ``probe_steps`` for each
+    probe round that found nothing in its block, up to four times ``probe_steps``: a flat
+    area wider than one excursion is crossed by the later ones. Not in the thesis."""
     hindsight: int = 0
     """How many of the walk's last moves are looked back on when its reward rises: each
     state ``x_j`` passed on the way gets, by rule 8-6's comparison, the control that goes
@@ -172,6 +194,8 @@ class LearnerConfig:
             raise UwlInputError(f"probe_steps must be >= 1, got {self.probe_steps}")
         if not 0 < self.probe_shrink <= 1:
             raise UwlInputError(f"probe_shrink must be in (0, 1], got {self.probe_shrink}")
+        if not (0.0 < self.target_limit <= 1.0):
+            raise UwlInputError(f"target_limit must be in (0, 1], got {self.target_limit}")
         if self.probe_block < 1:
             raise UwlInputError(f"probe_block must be >= 1, got {self.probe_block}")
         if self.hindsight < 0:
@@ -267,7 +291,8 @@ class LearnerConfig:
             That configuration.
         """
         return cls(system=system, hindsight=400, probe_steps=8, probe_block=6,
-                   quiet_per_walk=True)
+                   quiet_per_walk=True, wall_probe=True, excursion_growth=True,
+                   hold_best=True, target_limit=0.8)
 
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain JSON values.
@@ -312,6 +337,7 @@ class LearnerConfig:
 
 
 SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_share",
-                                     "dither", "dither_when")
+                                     "dither", "dither_when", "wall_probe",
+                                     "excursion_growth", "hold_best", "target_limit")
 """The fields of :mod:`uwl.selection`, left out of :meth:`LearnerConfig.to_dict` at their
 defaults."""

@@ -70,6 +70,9 @@ class Learner:
                                      replace_ties=cfg.replace_ties, scaling=self.scaling,
                                      control_limit=plant.control_limit,
                                      recent=len(cfg.credit_weights) - 1)
+        if cfg.target_limit < 1.0:
+            self.memory.target_limit = cfg.target_limit * np.asarray(plant.control_limit,
+                                                                      dtype=np.float64)
         self.generator = torch.Generator().manual_seed(self.seed)
         """The torch generator that drew the initial weights."""
         self.networks = AxisNetworks(plant.n, plant.m, cfg.hidden, cfg.activation_alpha,
@@ -92,6 +95,15 @@ class Learner:
         # hindsight moves the state straight to a state seen steps later: only a plant with
         # a control for every state axis can be asked that (not a second-order one)
         self._hindsight_on = plant.has_inverse and plant.m >= plant.n and cfg.hindsight > 0
+        self._wall_probe = cfg.wall_probe and cfg.exploration > 0
+        self._hold = plant.has_inverse and cfg.hold_best
+        self.level = 0.0
+        """The walk's reward so far, ``R(x) - R(x_0)``, summed from its ΔR (``hold_best``)."""
+        self.best = 0.0
+        """The most of :attr:`level` the walk has reached (``hold_best``)."""
+        self.walk_end: FloatArray | None = None
+        """Where the last observed move ended (``hold_best``): a move that starts
+        elsewhere starts a new walk."""
         self._limit = plant.control_limit
         self._m = plant.m
         self._idle = no_step(plant.m)  # the record of a thread the system does not run
@@ -155,6 +167,7 @@ class Learner:
         """
         if self.config.quiet_per_walk:
             self.prober.quiet = 0
+        self.level = self.best = 0.0
         self.prober.lost = True
         self.prober.cancel()
         self.path.clear()
@@ -208,6 +221,8 @@ class Learner:
         yv = self._check_control("control y", y)
         d = as_feedback(dR, self.config.binary_feedback)
         undo = self._undo(xv, yv, xn) if d < 0 else None
+        # asked of g before anything changes: a g that is refused leaves the learner as it was
+        stopped = self._wall_probe and d == 0 and self._stopped(xv, yv, xn)
 
         k = self.step
         u, cell = self._inputs_and_cell(xv)
@@ -223,6 +238,8 @@ class Learner:
         reactive = self._reactive_epoch(k) if self.config.reactive else self._idle
         self.step = k + 1
         self.prober.feedback(d)
+        if self._wall_probe:
+            self.prober.blocked(cell if stopped else None)
         return StepMeasurement(k, yv, d, tuple(updates), len(self.memory), adaptive, reactive)
 
     # -- inside a step ---------------------------------------------------------------------------
@@ -259,6 +276,7 @@ class Learner:
                 updates.append(mem.binary_penalty(k, x_next, undo))
             mem.remember(move)
             return updates
+        hold = self._hold_target(x, d) if self._hold else None
         hindsight = None
         if self._hindsight_on:
             move = Move(k, x, y, x_next)
@@ -271,6 +289,12 @@ class Learner:
             up = mem.secondary(k, x_next, undo, d)
             if up is not None:
                 updates.append(up)
+        if hold is not None:
+            up = mem.hold(k, x, hold, d, cell=cell)
+            if up is not None:
+                updates.append(up)
+        if self._hold:
+            self._climb(x, x_next, d)
         if hindsight is not None:
             for c, xj, target, gain in hindsight:
                 up = mem.hindsight(k, xj, target, gain, cell=c)
@@ -278,6 +302,22 @@ class Learner:
                     updates.append(up)
             self._extend_path(move, d)
         return updates
+
+    def _hold_target(self, x: FloatArray, d: float) -> FloatArray | None:
+        """``h(x, 0)`` where a move from the walk's best reward lost some, else ``None``."""
+        if d >= 0 or self.best <= 0 or self.level < self.best - 1e-12:
+            return None
+        if self.walk_end is None or not np.array_equal(self.walk_end, x):
+            return None  # the first move of a new walk: its level is not known yet
+        target = as_vector("h(x, dx)", self.plant.h(x, np.zeros_like(x)), self._m)
+        return np.clip(target, -self._limit, self._limit)
+
+    def _climb(self, x: FloatArray, x_next: FloatArray, d: float) -> None:
+        if self.walk_end is None or not np.array_equal(self.walk_end, x):
+            self.level = self.best = 0.0  # a new walk, even one begin_walk was not told of
+        self.level += d
+        self.best = max(self.best, self.level)
+        self.walk_end = x_next.copy()
 
     def _extend_path(self, move: Move, d: float) -> None:
         path = self.path
@@ -339,6 +379,16 @@ class Learner:
         for _ in range(steps):
             x = x + as_vector("g(y, x)", self.plant.g(y, x), self.plant.n)
         return bool(np.all(np.abs(x - goal) <= self.memory.width))
+
+    def _stopped(self, x: FloatArray, y: FloatArray, x_next: FloatArray) -> bool:
+        """Whether the plant made less than half the move its model ``g`` (8-5) says ``y``
+        makes from ``x``, a move of at least a quarter of a memory cell: a wall."""
+        want = as_vector("g(y, x)", self.plant.g(y, x), self.plant.n) / self.memory.width
+        size = float(want @ want)
+        if size < 0.0625:  # a quarter of a cell, in cells
+            return False
+        made = float(((x_next - x) / self.memory.width) @ want)
+        return made < 0.5 * size
 
     def _adaptive_epoch(self) -> ThreadStep:
         U, T = self.memory.scaled_patterns()

@@ -24,8 +24,8 @@ from uwl.checks import FloatArray, as_vector
 from uwl.errors import UwlInputError
 from uwl.scaling import InputScaling
 
-Rule = Literal["8-6", "8-7", "6-3", "6-4", "hindsight", "advantage"]
-RULES: tuple[Rule, ...] = ("8-6", "8-7", "6-3", "6-4", "hindsight", "advantage")
+Rule = Literal["8-6", "8-7", "6-3", "6-4", "hindsight", "advantage", "hold"]
+RULES: tuple[Rule, ...] = ("8-6", "8-7", "6-3", "6-4", "hindsight", "advantage", "hold")
 
 
 @dataclass(frozen=True)
@@ -96,6 +96,9 @@ class TrainingMemory:
         self.scaling = scaling if scaling is not None else InputScaling(self.low, self.high)
         self.control_limit: FloatArray = (np.ones(self.m) if control_limit is None else
                                           np.asarray(control_limit, dtype=np.float64))
+        self.target_limit: FloatArray | None = None
+        """Where set, every target written is clipped to ``±target_limit``
+        (:attr:`uwl.config.LearnerConfig.target_limit` times K); ``None`` keeps it whole."""
         self._top = [int(r) - 1 for r in res.tolist()]  # the last cell on each axis
         self._index: dict[tuple[int, ...], int] = {}
         self._empty(0)
@@ -289,6 +292,39 @@ class TrainingMemory:
             return self._write(step, cell, "hindsight", target, gain)
         return None
 
+    def hold(self, step: int, x: FloatArray, target: FloatArray, dR: float,
+             cell: tuple[int, ...] | None = None) -> Update | None:
+        """Rule 8-7 for the state a move left: if ``-ΔR > Δrt(x̂)``, then ``μt(x̂) = target``
+        and ``Δrt(x̂) = -ΔR``, where ``target = h(x, 0)`` keeps the state where it is.
+
+        The learner calls it when a move from the best reward its walk has reached lost
+        reward (:attr:`uwl.config.LearnerConfig.hold_best`): rule 8-7 sends the state the
+        move went to back, and this keeps the state it left, so that a top step narrower
+        than the moves around it is held rather than crossed. Not in the thesis.
+
+        Parameters
+        ----------
+        step
+            The step ``k``.
+        x
+            The state the move started from, at the walk's best reward.
+        target
+            ``h(x, 0)``, the control that keeps the state.
+        dR
+            The move's reward change ΔR, a loss.
+        cell
+            ``x``'s cell, where the caller has found it already.
+
+        Returns
+        -------
+        Update or None
+            The change, or ``None`` where the loss did not beat the cell's gain.
+        """
+        cell = self.cell(x) if cell is None else cell
+        if self._beats(-float(dR), cell):
+            return self._write(step, cell, "hold", target, -float(dR))
+        return None
+
     def secondary(self, step: int, x_next: FloatArray, target: FloatArray, dR: float,
                   cell: tuple[int, ...] | None = None) -> Update | None:
         """Rule 8-7 (5-7): if ``-ΔR > Δrt(x̂')``, then ``μt(x̂') = target``, ``Δrt(x̂') = -ΔR``.
@@ -436,6 +472,8 @@ class TrainingMemory:
                gain: float) -> Update:
         # checked before anything changes: a target that is not a finite control is refused
         target = as_vector("target", target, self.m)
+        if self.target_limit is not None:
+            target = np.clip(target, -self.target_limit, self.target_limit)
         i = self._index.get(cell)
         old: tuple[float, ...] | None = None
         if i is None:

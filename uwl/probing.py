@@ -24,6 +24,9 @@ from uwl.config import LearnerConfig
 
 Cell = tuple[int, ...]
 
+EXCURSION_GROWTH = 4
+"""The longest excursion, as a multiple of ``probe_steps`` (``excursion_growth``)."""
+
 
 class Prober:
     """The quiet counter, the probe turn, the per-cell back-off and the probe move.
@@ -58,6 +61,8 @@ class Prober:
         """The probe an excursion holds (``probe_steps > 1``), ``None`` outside one."""
         self.remaining = 0
         """The steps the excursion's probe is held for after the current one."""
+        self.walled: Cell | None = None
+        """The block where a wall stopped the last move (:meth:`blocked`), else ``None``."""
         self.fails: dict[Cell, int] = {}
         """Per block of cells (:meth:`block`), the probe rounds that found nothing better
         there."""
@@ -82,6 +87,8 @@ class Prober:
             rounds that found nothing better there, at most ``exploration_max_wait``.
         """
         cfg = self.config
+        if self.walled is not None and self.block(cell) == self.walled:
+            return float(cfg.exploration_after)
         fails = self.fails.get(self.block(cell), 0)
         return float(min(cfg.exploration_after * cfg.exploration_backoff ** fails,
                          cfg.exploration_max_wait))
@@ -127,7 +134,7 @@ class Prober:
             self.probing = cell
             move = self.probe(y, self.shrink(cell))
             if self.config.probe_steps > 1 and self.lost:
-                self.held, self.remaining = move.copy(), self.config.probe_steps - 1
+                self.held, self.remaining = move.copy(), self.excursion(cell) - 1
             return move
         return y
 
@@ -213,6 +220,39 @@ class Prober:
         if self.config.probe == "random" or self.turn % (2 * self.m) == 0:
             block = self.block(cell)
             self.fails[block] = self.fails.get(block, 0) + 1
+
+    def blocked(self, cell: Cell | None) -> None:
+        """Say whether the last move was stopped by a wall, and from which cell.
+
+        At a wall the wait is the shortest, whatever the block's back-off, and the walk
+        counts as lost, so the next probe there is an excursion away from the wall.
+
+        Parameters
+        ----------
+        cell
+            The memory cell the stopped move started from; ``None`` if it was not stopped.
+        """
+        self.walled = None if cell is None else self.block(cell)
+        if cell is not None:
+            self.lost = True
+
+    def excursion(self, cell: Cell) -> int:
+        """The steps an excursion from ``cell`` is held for at most.
+
+        Parameters
+        ----------
+        cell
+            A memory cell.
+
+        Returns
+        -------
+        int
+            ``probe_steps`` times one more than the probe rounds that found nothing in the
+            cell's block, at most ``EXCURSION_GROWTH`` times ``probe_steps``: a flat area
+            wider than one excursion is crossed by the later ones.
+        """
+        rounds = self.fails.get(self.block(cell), 0) if self.config.excursion_growth else 0
+        return self.config.probe_steps * min(1 + rounds, EXCURSION_GROWTH)
 
     def __repr__(self) -> str:
         return (f"Prober(probe={self.config.probe!r}, quiet={self.quiet}, turn={self.turn}, "

@@ -1,0 +1,210 @@
+"""Tests for wall probes (``LearnerConfig.wall_probe``) and growing excursions
+(``LearnerConfig.excursion_growth``).
+
+Worked by hand on a plant whose state moves by the control (``g = y``), K = 500 per axis,
+a box of ±1500 with 60 cells per axis (50-unit cells), so a quarter of a cell is 12.5.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from uwl import Learner, LearnerConfig, UwlInputError
+from uwl.plant import Plant
+from uwl.probing import Prober
+
+LIMIT = np.array([500.0, 500.0])
+
+
+class Mover(Plant):
+    """The state moves by the control; K = 500."""
+
+    def __init__(self) -> None:
+        super().__init__([-1500.0, -1500.0], [1500.0, 1500.0], [500.0, 500.0])
+
+    def g(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
+        return np.asarray(y, dtype=np.float64)
+
+    def h(self, x: np.ndarray, dx: np.ndarray) -> np.ndarray:
+        return np.asarray(dx, dtype=np.float64)
+
+    def reward(self, x: np.ndarray) -> float:
+        return 0.0
+
+
+def walled(**kw: object) -> Learner:
+    return Learner(Mover(), LearnerConfig(wall_probe=True, **kw), seed=0)  # type: ignore[arg-type]
+
+
+def test_a_move_the_plant_did_not_make_is_a_wall() -> None:
+    learner = walled()
+    x = np.array([1500.0, 0.0])
+    # g says +200 along x (4 cells); the state stayed: 0 < half of 16 cells²
+    assert learner._stopped(x, np.array([200.0, 0.0]), x)
+    # moved 150 of 200: 3 cells x 4 cells = 12 >= 8, not a wall
+    assert not learner._stopped(x, np.array([200.0, 0.0]), x + np.array([150.0, 0.0]))
+    # moved 90 of 200: 1.8 x 4 = 7.2 < 8, a wall
+    assert learner._stopped(x, np.array([200.0, 0.0]), x + np.array([90.0, 0.0]))
+    # 10 units asked (0.2 cells, under a quarter): too small to tell
+    assert not learner._stopped(x, np.array([10.0, 0.0]), x)
+
+
+def test_a_stopped_quiet_move_makes_the_wait_the_shortest_and_the_walk_lost() -> None:
+    learner = walled(exploration_after=10)
+    x = np.array([1500.0, 0.0])
+    block = learner.prober.block(learner.memory.cell(x))
+    learner.prober.fails[block] = 5  # backed off to 10 * 2^5 = 320
+    learner.prober.lost = False
+    assert learner.probe_wait(x) == 320.0
+    learner.observe(x, np.array([300.0, 0.0]), x, 0.0)
+    assert learner.prober.walled == block and learner.prober.lost
+    assert learner.probe_wait(x) == 10.0
+    assert learner.probe_wait(np.array([-1500.0, 0.0])) == 10.0  # never backed off
+    # a move that went where g said ends it: the block's back-off holds again
+    learner.observe(x, np.array([-300.0, 0.0]), x + np.array([-300.0, 0.0]), 0.0)
+    assert learner.prober.walled is None and learner.probe_wait(x) == 320.0
+
+
+def test_a_move_with_feedback_or_without_the_field_is_no_wall() -> None:
+    x = np.array([1500.0, 0.0])
+    learner = walled()
+    learner.observe(x, np.array([300.0, 0.0]), x, -0.1)  # the reward said something
+    assert learner.prober.walled is None
+    plain = Learner(Mover(), LearnerConfig(), seed=0)
+    plain.observe(x, np.array([300.0, 0.0]), x, 0.0)
+    assert plain.prober.walled is None
+
+
+def test_excursions_grow_by_probe_steps_per_failed_round_up_to_four_times() -> None:
+    cfg = LearnerConfig(probe_steps=3, excursion_growth=True)
+    p = Prober(cfg, LIMIT, np.random.default_rng(0))
+    got = []
+    for fails in range(6):
+        p.fails[(0, 0)] = fails
+        got.append(p.excursion((0, 0)))
+    assert got == [3, 6, 9, 12, 12, 12]
+    fixed = Prober(LearnerConfig(probe_steps=3), LIMIT, np.random.default_rng(0))
+    fixed.fails[(0, 0)] = 4
+    assert fixed.excursion((0, 0)) == 3
+
+
+def test_a_grown_excursion_holds_its_probe_that_long() -> None:
+    cfg = LearnerConfig(exploration=0.2, exploration_after=1, exploration_backoff=1.0,
+                        probe_steps=2, excursion_growth=True)
+    p = Prober(cfg, LIMIT, np.random.default_rng(0))
+    p.fails[(1, 1)] = 1  # one failed round: 2 * 2 = 4 steps
+    p.feedback(0.0)
+    moves = []
+    for _ in range(5):
+        moves.append(p.move((1, 1), np.zeros(2)).tolist())
+        p.feedback(0.0)
+    assert moves == [[100.0, 0.0]] * 4 + [[0.0, 0.0]]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(-500, 500), st.floats(-500, 500), st.floats(0, 1))
+def test_a_wall_is_never_found_where_the_move_was_made(yx: float, yy: float, share: float
+                                                        ) -> None:
+    learner = walled()
+    x = np.zeros(2)
+    y = np.array([yx, yy])
+    assert not learner._stopped(x, y, x + y)  # the whole move: never a wall
+    size = float(((y / learner.memory.width) ** 2).sum())
+    stopped = learner._stopped(x, y, x + share * y)
+    assert stopped == (size >= 0.0625 and share < 0.5)
+
+
+def test_the_wall_is_kept_in_a_checkpoint(tmp_path: Path) -> None:
+    learner = walled()
+    x = np.array([1500.0, 0.0])
+    learner.observe(x, np.array([300.0, 0.0]), x, 0.0)
+    learner.save(tmp_path / "l.npz")
+    back = Learner.load(tmp_path / "l.npz", Mover())
+    assert back.prober.walled == learner.prober.walled is not None
+
+
+def test_a_move_that_leaves_the_walks_best_reward_holds_the_state_it_left() -> None:
+    # (0,0) -> (100,0) gains 0.2 (best 0.2), -> (200,0) loses 0.1: rule 8-7 sends (200,0)
+    # back by (-100, 0) with gain 0.1, and the hold rule keeps (100,0) with h(x, 0) = 0
+    learner = Learner(Mover(), LearnerConfig(hold_best=True), seed=0)
+    learner.observe(np.zeros(2), np.array([100.0, 0.0]), np.array([100.0, 0.0]), 0.2)
+    assert (learner.level, learner.best) == (0.2, 0.2)
+    m = learner.observe(np.array([100.0, 0.0]), np.array([100.0, 0.0]),
+                        np.array([200.0, 0.0]), -0.1)
+    cell = learner.memory.cell
+    got = sorted((u.rule, u.cell, u.new_target, round(u.gain, 9)) for u in m.updates)
+    assert got == [("8-7", cell(np.array([200.0, 0.0])), (-100.0, 0.0), 0.1),
+                   ("hold", cell(np.array([100.0, 0.0])), (0.0, 0.0), 0.1)]
+    assert round(learner.level, 9) == 0.1 and learner.best == 0.2
+
+
+def test_no_hold_below_the_best_at_the_start_or_without_the_field() -> None:
+    x0, x1, x2 = np.zeros(2), np.array([100.0, 0.0]), np.array([200.0, 0.0])
+    y = np.array([100.0, 0.0])
+    learner = Learner(Mover(), LearnerConfig(hold_best=True), seed=0)
+    m = learner.observe(x0, y, x1, -0.1)  # the walk has gained nothing: no hold
+    assert [u.rule for u in m.updates] == ["8-7"]
+    m = learner.observe(x1, y, x2, -0.1)  # below the walk's best (its start): no hold
+    assert [u.rule for u in m.updates] == ["8-7"]
+    plain = Learner(Mover(), LearnerConfig(), seed=0)
+    plain.observe(x0, y, x1, 0.2)
+    m = plain.observe(x1, y, x2, -0.1)
+    assert [u.rule for u in m.updates] == ["8-7"]
+
+
+def test_a_move_from_elsewhere_starts_a_new_walk_level() -> None:
+    learner = Learner(Mover(), LearnerConfig(hold_best=True), seed=0)
+    learner.observe(np.zeros(2), np.array([100.0, 0.0]), np.array([100.0, 0.0]), 0.2)
+    # a move from a state the last one did not end in: a new walk, level and best from 0
+    m = learner.observe(np.array([-500.0, 0.0]), np.array([100.0, 0.0]),
+                        np.array([-400.0, 0.0]), -0.1)
+    assert [u.rule for u in m.updates] == ["8-7"]
+    assert (round(learner.level, 9), learner.best) == (-0.1, 0.0)
+
+
+def test_targets_are_clipped_to_the_target_limit() -> None:
+    # K = 500, target_limit 0.8: a move of 480 that gained is stored as 400
+    learner = Learner(Mover(), LearnerConfig(target_limit=0.8), seed=0)
+    m = learner.observe(np.zeros(2), np.array([480.0, -450.0]), np.array([480.0, -450.0]),
+                        0.1)
+    assert m.updates[0].new_target == (400.0, -400.0)
+    whole = Learner(Mover(), LearnerConfig(), seed=0)
+    m = whole.observe(np.zeros(2), np.array([480.0, -450.0]), np.array([480.0, -450.0]), 0.1)
+    assert m.updates[0].new_target == (480.0, -450.0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(st.floats(-500, 500), st.floats(-500, 500),
+                          st.sampled_from([-0.2, -0.1, 0.0, 0.1, 0.2])), min_size=1, max_size=12),
+       st.floats(0.1, 1.0))
+def test_no_target_ever_exceeds_the_limit(moves: list, share: float) -> None:
+    learner = Learner(Mover(), LearnerConfig(target_limit=share, hold_best=True,
+                                             hindsight=50), seed=0)
+    x = np.zeros(2)
+    for dx, dy, d in moves:
+        y = np.array([dx, dy])
+        xn = np.clip(x + y, -1500, 1500)
+        learner.observe(x, y, xn, d)
+        x = xn
+    targets = np.array([u.new_target for u in learner.memory.updates]).reshape(-1, 2)
+    assert np.all(np.abs(targets) <= share * 500.0 + 1e-9)
+
+
+def test_the_walks_level_is_kept_in_a_checkpoint(tmp_path: Path) -> None:
+    learner = Learner(Mover(), LearnerConfig(hold_best=True), seed=0)
+    learner.observe(np.zeros(2), np.array([100.0, 0.0]), np.array([100.0, 0.0]), 0.2)
+    learner.save(tmp_path / "l.npz")
+    back = Learner.load(tmp_path / "l.npz", Mover())
+    assert (back.level, back.best) == (0.2, 0.2)
+    assert back.walk_end is not None and back.walk_end.tolist() == [100.0, 0.0]
+
+
+def test_a_bad_target_limit_is_refused() -> None:
+    for bad in (0.0, -0.5, 1.5):
+        with pytest.raises(UwlInputError, match="target_limit"):
+            LearnerConfig(target_limit=bad)
