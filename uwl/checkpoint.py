@@ -25,8 +25,8 @@ from typing import Any, Protocol, TypeVar
 import numpy as np
 import torch
 
-from uwl.checks import FloatArray
 from uwl.archive import read_archive
+from uwl.checks import FloatArray
 from uwl.config import LearnerConfig
 from uwl.errors import UwlInputError
 from uwl.memory import Move, TrainingMemory
