@@ -115,7 +115,8 @@ class LearnerConfig:
     comes, ended by the first ΔR (found better or worse) or after this many steps. On a
     flat area a one-step probe is pulled back by the field at once; an excursion goes
     far enough to meet the slope, and ``hindsight`` then gives the states it passed the
-    way there. 1 probes for one step. Not in the thesis."""
+    way there. 1 probes for one step. Not with ``binary_feedback``: a person is silent on
+    most steps, so silence does not mean a flat reward. Not in the thesis."""
     probe_shrink: float = 1.0
     """After each probe round that found nothing better in a block, once the walk has
     gained reward, probes there move this share of the last round's size: a top smaller

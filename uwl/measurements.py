@@ -88,7 +88,7 @@ class Record:
         c["reactive_patterns"].append(m.reactive.patterns)
         c["updates"].append(len(m.updates))
         c["updates_primary"].append(sum(u.rule in ("8-6", "6-3", "hindsight") for u in m.updates))
-        c["updates_secondary"].append(sum(u.rule in ("8-7", "6-4") for u in m.updates))
+        c["updates_secondary"].append(sum(u.rule in ("8-7", "6-4", "hold") for u in m.updates))
         c["memory_size"].append(m.memory_size)
 
     def __len__(self) -> int:

@@ -11,7 +11,8 @@ rarely and everywhere else is not. The wait is shared by blocks of ``probe_block
 per side, so that a top spread over many cells is not probed afresh in each. Until the
 walk has gained any reward, a probe is an excursion: held for up to ``probe_steps`` steps
 while nothing comes, so that it crosses a flat area to the slope rather than being pulled
-back by the field at once.
+back by the field at once; not with clicks (``binary_feedback``), whose silence says
+nothing of the reward.
 """
 
 from __future__ import annotations
@@ -133,7 +134,9 @@ class Prober:
         if cell is not None and self.active and self.quiet >= self.wait(cell):
             self.probing = cell
             move = self.probe(y, self.shrink(cell))
-            if self.config.probe_steps > 1 and self.lost:
+            # not for clicks: a person is silent on most steps, so silence does not say
+            # that the reward is flat, and an excursion would leave what was taught
+            if self.config.probe_steps > 1 and self.lost and not self.config.binary_feedback:
                 self.held, self.remaining = move.copy(), self.excursion(cell) - 1
             return move
         return y

@@ -208,3 +208,12 @@ def test_a_bad_target_limit_is_refused() -> None:
     for bad in (0.0, -0.5, 1.5):
         with pytest.raises(UwlInputError, match="target_limit"):
             LearnerConfig(target_limit=bad)
+
+
+def test_no_excursion_when_taught_by_clicks() -> None:
+    cfg = LearnerConfig(exploration=0.2, exploration_after=1, probe_steps=3,
+                        binary_feedback=True)
+    p = Prober(cfg, LIMIT, np.random.default_rng(0))
+    p.feedback(0.0)
+    assert p.move((1, 1), np.zeros(2)).tolist() == [100.0, 0.0]
+    assert p.held is None  # a one-step probe: silence is not a flat reward
