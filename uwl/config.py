@@ -7,6 +7,7 @@ from dataclasses import asdict, dataclass, fields
 from typing import Any, Literal
 
 from uwl import constants
+from uwl.credit import PENALTY_CREDITS, PenaltyCredit
 from uwl.errors import UwlInputError
 
 System = Literal["A", "R", "AR"]
@@ -66,6 +67,17 @@ class LearnerConfig:
     (:meth:`uwl.memory.TrainingMemory.credit`), as TAMER weights recent steps by the
     person's reaction time (Knox & Stone 2009). ``(1.0,)``, the thesis's rule, credits
     the move the click is heard on alone. Not in the thesis."""
+    click_evidence: float = 0.0
+    """``W_max`` of a cell's credit-weighted mean of clicked moves (with
+    ``binary_feedback``, :mod:`uwl.credit`): a click of share ``s`` moves the target
+    ``s / (W + s)`` of the way and adds ``s`` to the cell's credit ``W``, at most
+    ``W_max``; one wrong or mis-credited click then cannot flip a target the cell's
+    earlier clicks agreed on. 0 (the thesis) lets the latest click win. Not in the
+    thesis."""
+    penalty_credit: PenaltyCredit = "window"
+    """How a penalising click is credited (with ``binary_feedback``, :mod:`uwl.credit`):
+    ``"window"`` over ``credit_weights`` as a rewarding one, ``"heard"`` to the move it is
+    heard on alone (rule 6-4 as written), ``"none"`` not at all. Not in the thesis."""
     epoch: Epoch = "pattern"
     """``"pattern"``: the thesis's incremental epoch, pattern by pattern (5.4.1).
     ``"batched"``: one step on the summed gradient of the same error with the same rate."""
@@ -166,6 +178,12 @@ class LearnerConfig:
                 or max(weights) <= 0:
             raise UwlInputError(f"credit_weights must be finite weights >= 0, not all 0, got "
                                 f"{list(weights)}")
+        if not (math.isfinite(self.click_evidence) and self.click_evidence >= 0):
+            raise UwlInputError(f"click_evidence must be a credit cap >= 0, got "
+                                f"{self.click_evidence}")
+        if self.penalty_credit not in PENALTY_CREDITS:
+            raise UwlInputError(f"penalty_credit must be one of {', '.join(PENALTY_CREDITS)}, "
+                                f"got {self.penalty_credit!r}")
         if self.hidden < 1:
             raise UwlInputError(f"hidden must be at least 1, got {self.hidden}")
         if self.probe_steps < 1:
@@ -269,19 +287,50 @@ class LearnerConfig:
         return cls(system=system, hindsight=400, probe_steps=8, probe_block=6,
                    quiet_per_walk=True)
 
+    @classmethod
+    def for_people(cls, credit_weights: tuple[float, ...] = (1.0,), system: System = "AR"
+                   ) -> LearnerConfig:
+        """uwl's default taught by a person's clicks, weighed for people as they are: late,
+        sparse and sometimes wrong (:mod:`uwl.credit`, ``docs/choices.md``).
+
+        Clicks (``binary_feedback``) credited over ``credit_weights`` (the person's delay,
+        e.g. ``tuple(ReactionDelay().weights(dt))``), each cell's target the
+        credit-weighted mean of the moves clicked for there (``click_evidence=5``),
+        rewarding clicks alone taught (``penalty_credit="none"``), and probes of half the
+        default's size (``exploration=0.15``): with a comment on a few percent of steps
+        a probe is rarely judged, and one that leaves the top step costs the walk more
+        than it tells. Not the default for ``binary_feedback``: the thesis's rules 6-3
+        and 6-4 stay that.
+
+        Parameters
+        ----------
+        credit_weights
+            The chance of each delay in steps, from 0; ``(1.0,)`` for a person on time.
+        system
+            ``"A"``, ``"R"`` or ``"AR"``.
+
+        Returns
+        -------
+        LearnerConfig
+            That configuration.
+        """
+        return cls(system=system, binary_feedback=True, credit_weights=credit_weights,
+                   click_evidence=PEOPLE_EVIDENCE, penalty_credit="none",
+                   exploration=PEOPLE_EXPLORATION)
+
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain JSON values.
 
         ``credit_weights`` is left out while it is the thesis's rule, ``(1.0,)``, so that
         a configuration reads as it did before late-click credit existed (reports and
         cache keys unchanged); :meth:`from_dict` restores the default. So are the fields of
-        :mod:`uwl.selection` while at their defaults.
+        :mod:`uwl.selection` and :mod:`uwl.credit` while at their defaults.
         """
         data = asdict(self)
         if self.credit_weights == (1.0,):
             del data["credit_weights"]
         for f in fields(self):  # the selection fields too, while at their defaults
-            if f.name in SELECTION_FIELDS and data[f.name] == f.default:
+            if f.name in OMITTED_AT_DEFAULT and data[f.name] == f.default:
                 del data[f.name]
         return data
 
@@ -311,7 +360,17 @@ class LearnerConfig:
         return cls(**data)
 
 
+PEOPLE_EVIDENCE = 5.0
+"""``click_evidence`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
+PEOPLE_EXPLORATION = 0.15
+"""``exploration`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
 SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_share",
                                      "dither", "dither_when")
 """The fields of :mod:`uwl.selection`, left out of :meth:`LearnerConfig.to_dict` at their
 defaults."""
+CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit")
+"""The fields of :mod:`uwl.credit`, left out of :meth:`LearnerConfig.to_dict` at their
+defaults."""
+OMITTED_AT_DEFAULT: tuple[str, ...] = SELECTION_FIELDS + CREDIT_FIELDS
+"""The fields :meth:`LearnerConfig.to_dict` leaves out while at their defaults, so that a
+configuration reads, and a cache key is, as it was before they existed."""

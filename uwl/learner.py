@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike
 from uwl import checkpoint
 from uwl.checks import ControlCheck, FloatArray, StateCheck, as_feedback, as_vector
 from uwl.config import LearnerConfig
+from uwl.credit import penalised
 from uwl.errors import UwlInputError
 from uwl.measurements import StepMeasurement
 from uwl.memory import Move, TrainingMemory, Update
@@ -94,6 +95,9 @@ class Learner:
         self._hindsight_on = plant.has_inverse and plant.m >= plant.n and cfg.hindsight > 0
         self._limit = plant.control_limit
         self._m = plant.m
+        # the thesis's rules 6-3, 6-4 as written, or with credit for late clicks (uwl.credit)
+        self._weighs_clicks = (len(cfg.credit_weights) > 1 or cfg.click_evidence > 0
+                               or cfg.penalty_credit != "window")
         self._idle = no_step(plant.m)  # the record of a thread the system does not run
         self._check_state = StateCheck(plant.state_low, plant.state_high)
         self._check_control = ControlCheck(plant.control_limit)
@@ -251,7 +255,7 @@ class Learner:
         updates: list[Update] = []
         if self.config.binary_feedback:
             move = Move(k, x, y, x_next)
-            if len(self.config.credit_weights) > 1:
+            if self._weighs_clicks:
                 updates = self._credit(k, move, d, undo)
             elif d > 0:
                 updates.append(mem.binary_reward(k, x, y, cell=cell))
@@ -316,19 +320,23 @@ class Learner:
         return planned
 
     def _credit(self, k: int, move: Move, d: float, undo: FloatArray | None) -> list[Update]:
-        """Rules 6-3 and 6-4 for each move a late click may be about (``credit_weights``)."""
+        """Rules 6-3 and 6-4 for each move a late click may be about (``credit_weights``),
+        weighed as :mod:`uwl.credit` says (``click_evidence``, ``penalty_credit``)."""
         if d == 0:
             return []
-        mem = self.memory
-        credited = mem.credit(self.config.credit_weights, move)
+        mem, cfg = self.memory, self.config
+        credited = mem.credit(cfg.credit_weights, move)
+        cap = cfg.click_evidence
         if d > 0:
-            return [mem.binary_reward(k, mv.x, mv.y, share=share) for share, mv in credited]
-        if undo is None:
+            return [mem.binary_reward(k, mv.x, mv.y, share=share, evidence=cap)
+                    for share, mv in credited]
+        credited = penalised(credited, move, cfg.penalty_credit)
+        if undo is None or not credited:
             return []
         # all first: a refused one leaves the memory as it was
         targets = [undo if mv is move else self._undo(mv.x, mv.y, mv.x_next)
                    for _, mv in credited]
-        return [mem.binary_penalty(k, mv.x_next, target, share=share)
+        return [mem.binary_penalty(k, mv.x_next, target, share=share, evidence=cap)
                 for (share, mv), target in zip(credited, targets, strict=True)
                 if target is not None]
 

@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uwl.checks import FloatArray, as_vector
+from uwl.credit import evidence_step
 from uwl.errors import UwlInputError
 from uwl.scaling import InputScaling
 
@@ -321,7 +322,8 @@ class TrainingMemory:
         return None
 
     def binary_reward(self, step: int, x: FloatArray, y: FloatArray,
-                      cell: tuple[int, ...] | None = None, share: float = 1.0) -> Update:
+                      cell: tuple[int, ...] | None = None, share: float = 1.0,
+                      evidence: float = 0.0) -> Update:
         """Rule 6-3: a rewarding click makes the move the target, ``μt(x̂) = y``.
 
         With ``share`` below 1 (a late click's credit, :meth:`credit`) the target moves only
@@ -340,17 +342,22 @@ class TrainingMemory:
             ``x``'s cell, where the caller has found it already.
         share
             The share of the click's credit this move gets, in (0, 1].
+        evidence
+            ``W_max`` of the cell's credit-weighted mean (:func:`uwl.credit.evidence_step`):
+            above 0 the target moves ``share / (W + share)`` of the way and the cell's
+            credit :meth:`evidence` grows by ``share``; 0 moves it ``share`` of the way.
 
         Returns
         -------
         Update
-            The change: the latest click wins, whatever the cell held.
+            The change: without ``evidence`` the latest click wins, whatever the cell held.
         """
         cell = self.cell(x) if cell is None else cell
-        return self._write(step, cell, "6-3", self._toward(cell, y, share), 1.0)
+        return self._click(step, cell, "6-3", y, share, evidence)
 
     def binary_penalty(self, step: int, x_next: FloatArray, target: FloatArray,
-                       cell: tuple[int, ...] | None = None, share: float = 1.0) -> Update:
+                       cell: tuple[int, ...] | None = None, share: float = 1.0,
+                       evidence: float = 0.0) -> Update:
         """Rule 6-4: a penalising click makes the undoing move the target at ``x̂'``.
 
         ``share`` below 1 moves the target that share of the way, as in
@@ -368,14 +375,43 @@ class TrainingMemory:
             ``x_next``'s cell, where the caller has found it already.
         share
             The share of the click's credit this move gets, in (0, 1].
+        evidence
+            ``W_max`` of the cell's credit-weighted mean, as in :meth:`binary_reward`.
 
         Returns
         -------
         Update
-            The change: the latest click wins, whatever the cell held.
+            The change: without ``evidence`` the latest click wins, whatever the cell held.
         """
         cell = self.cell(x_next) if cell is None else cell
-        return self._write(step, cell, "6-4", self._toward(cell, target, share), 1.0)
+        return self._click(step, cell, "6-4", target, share, evidence)
+
+    def evidence(self, cell: tuple[int, ...]) -> float:
+        """``W(x̂)``, the credit the clicks written into a cell carried (:mod:`uwl.credit`).
+
+        Parameters
+        ----------
+        cell
+            The cell ``x̂``.
+
+        Returns
+        -------
+        float
+            Its credit, at most the ``evidence`` cap of the clicks; 0 for a cell that holds
+            nothing or was written without ``evidence``.
+        """
+        i = self._index.get(cell)
+        return 0.0 if i is None else float(self._evidence[i])
+
+    def _click(self, step: int, cell: tuple[int, ...], rule: Rule, target: FloatArray,
+               share: float, evidence: float) -> Update:
+        if evidence <= 0:
+            return self._write(step, cell, rule, self._toward(cell, target, share), 1.0)
+        self._toward(cell, target, share)  # checks the share before anything changes
+        rate, weight = evidence_step(self.evidence(cell), share, evidence)
+        update = self._write(step, cell, rule, self._toward(cell, target, rate), 1.0)
+        self._evidence[self._index[cell]] = weight
+        return update
 
     def _toward(self, cell: tuple[int, ...], target: FloatArray, share: float) -> FloatArray:
         if isinstance(share, bool) or not isinstance(share, int | float) or not 0 < share <= 1:
@@ -460,6 +496,7 @@ class TrainingMemory:
         self._targets = np.zeros((cap, self.m))
         self._outputs = np.zeros((cap, self.m))
         self._gains = np.zeros(cap)
+        self._evidence = np.zeros(cap)
         self._size = 0
 
     def _append(self, cell: tuple[int, ...]) -> int:
@@ -471,6 +508,7 @@ class TrainingMemory:
             self._targets = _grow(self._targets, cap)
             self._outputs = _grow(self._outputs, cap)
             self._gains = _grow(self._gains, cap)
+            self._evidence = _grow(self._evidence, cap)
         i = self._size
         self._cells[i] = cell
         self._centres[i] = self.centre(cell)
@@ -511,6 +549,7 @@ class TrainingMemory:
             "cells": self.cells().copy(),
             "targets": self._targets[: self._size].copy(),
             "gains": self._gains[: self._size].copy(),
+            "evidence": self._evidence[: self._size].copy(),
             "update_step": np.array([u.step for u in ups], dtype=np.int64),
             "update_cell": np.array([u.cell for u in ups], dtype=np.int64).reshape(-1, self.n),
             "update_rule": np.array([RULES.index(u.rule) for u in ups], dtype=np.int64),
@@ -538,6 +577,8 @@ class TrainingMemory:
         for cell, target, gain in zip(cells, arrays["targets"], arrays["gains"], strict=True):
             i = self._append(tuple(int(v) for v in cell))
             self._set(i, target, gain)
+        if "evidence" in arrays:  # older checkpoints weigh no clicks
+            self._evidence[: len(cells)] = np.asarray(arrays["evidence"], dtype=np.float64)
         self.updates = []
         for step, cell, rule, old, new, gain in zip(
             arrays["update_step"], arrays["update_cell"], arrays["update_rule"],

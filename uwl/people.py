@@ -412,7 +412,9 @@ class ReactionDelay:
         1 s steps, the delays 1 and 2, ``(0, 1, 1)``. Measured on the one-peak plant with
         a person commenting on 5% of steps, 10% wrong, this did better than weighting
         every delay by its chance (:meth:`weights`), which also credits the move the
-        click is heard on and the oldest one.
+        click is heard on and the oldest one, with the thesis's latest-click-wins
+        memory; with evidence per cell (``LearnerConfig.click_evidence``) the chances
+        did better (``docs/choices.md``).
 
         Parameters
         ----------

@@ -557,6 +557,31 @@ def test_credit_weights_default_to_the_thesis_rule() -> None:
             LearnerConfig(credit_weights=bad)
 
 
+def test_penalties_heard_on_one_move_and_evidence_per_cell(social: SocialPositioning) -> None:
+    # cells are floor((x + 1500) / 50); the window credits delays 0 and 1 alike
+    cfg = LearnerConfig(binary_feedback=True, credit_weights=(1.0, 1.0), click_evidence=4.0,
+                        penalty_credit="heard")
+    learner = Learner(social, cfg, seed=0)
+    learner.observe([-550.0, 600.0], [100.0, 0.0], [-450.0, 600.0], 0)
+    m = learner.observe([-450.0, 600.0], [40.0, 0.0], [-410.0, 600.0], 1)
+    assert [(u.cell, u.new_target) for u in m.updates] == \
+        [((19, 42), (100.0, 0.0)), ((21, 42), (40.0, 0.0))]
+    # two more moves from the same cell clicked for: (40 + (-30)) / 2 = 5, W = 2, then
+    # 5 + (20 - 5) / 3 = 10, the mean of the three
+    m = learner.observe([-410.0, 600.0], [-30.0, 0.0], [-440.0, 600.0], 0)
+    m = learner.observe([-440.0, 600.0], [20.0, 0.0], [-420.0, 600.0], 1)
+    assert [(u.cell, u.old_target, u.new_target) for u in m.updates] == \
+        [((21, 42), (40.0, 0.0), (5.0, 0.0)), ((21, 42), (5.0, 0.0), (10.0, 0.0))]
+    assert learner.memory.evidence((21, 42)) == 3.0
+    # a penalty: the move heard on alone, its undo (-20, 0) at x' = (-400, 600)'s cell,
+    # (22, 42), which held nothing; the move before it is not penalised
+    m = learner.observe([-420.0, 600.0], [20.0, 0.0], [-400.0, 600.0], -1)
+    assert [(u.rule, u.cell, u.new_target) for u in m.updates] == \
+        [("6-4", (22, 42), (-20.0, 0.0))]
+    silent = Learner(social, LearnerConfig(binary_feedback=True, penalty_credit="none"))
+    assert silent.observe([-420.0, 600.0], [20.0, 0.0], [-400.0, 600.0], -1).updates == ()
+
+
 def test_remembered_moves_survive_a_checkpoint(social: SocialPositioning, tmp_path) -> None:
     cfg = LearnerConfig(binary_feedback=True, credit_weights=(0.25, 1.0, 1.0))
     learner = Learner(social, cfg, seed=0)

@@ -71,17 +71,22 @@ def page(summary: dict[str, Any]) -> str:
         f"steps, seeds {seeds[0]} to {seeds[-1]} ({len(seeds)} seeds), the same people, "
         "starts and seeds for every method. A person judges movement: a move is good when "
         "it ends on the top reward step or brings the robot 25 mm (5% of K) nearer the "
-        "peak. `uwl` credits a late click to the person's likeliest delays "
-        "(`ReactionDelay.credit_window`); `uwl-thesis` credits the move the click is heard "
-        "on (rules 6-3, 6-4 as written). Each cell: success over walks 2-40, median "
+        "peak. `uwl` is `LearnerConfig.for_people`: a late click credited over the "
+        "person's delays, each weighted by its chance (`ReactionDelay.weights`), each "
+        "cell's target the credit-weighted mean of the moves clicked for there, rewarding "
+        "clicks alone taught, probes of 0.15 K (`uwl.credit`); `uwl-thesis` credits the "
+        "move the click is heard on (rules 6-3, 6-4 as written). Each cell: success over "
+        "walks 2-40, median "
         "[quartiles]; walks to competence (the first walk after which 9 of the next 10 "
         "succeed), median over seeds with 'never' counted last, and the share of seeds "
         "that got there; the clicks given up to competence, median over the seeds that "
         "got there.",
         "",
-        "The settings (the credit window over the likeliest delays; TAMER's and COACH's "
-        "feature grid of 30 centres per axis and actions of 0.2 K) were chosen on seeds "
-        "100 to 104, which this page does not report.",
+        "The settings were chosen on seeds this page does not report: uwl's (the credit "
+        "over the delays' chances, the evidence cap of 5, rewards alone, probes of "
+        "0.15 K) on seeds 100 to 109 with the person of the second row "
+        "(`docs/choices.md`), TAMER's and COACH's (a feature grid of 30 centres per axis, "
+        "actions of 0.2 K) on seeds 100 to 104.",
         "",
         "Produced by `uwl reproduce teachers --seeds 20 --out RUN` and "
         "`python -m uwl.lab.docgen.teachers RUN docs/teachers.md`.",

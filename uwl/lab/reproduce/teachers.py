@@ -11,8 +11,10 @@ and a share of wrong clicks.
 
 The methods:
 
-- ``uwl``: System A-R with clicks (rules 6-3, 6-4) and credit for late clicks over the
-  person's likeliest delays (:meth:`uwl.people.ReactionDelay.credit_window`);
+- ``uwl``: System A-R with clicks, :meth:`uwl.config.LearnerConfig.for_people`: credit
+  for late clicks over the person's delays, each weighted by its chance
+  (:meth:`uwl.people.ReactionDelay.weights`), evidence per cell, rewards alone taught,
+  half-size probes (:mod:`uwl.credit`);
 - ``uwl-thesis``: the same with the thesis's rule, the click credited to the move it is
   heard on;
 - ``tamer``: :class:`uwl.baselines.Tamer`, its credit weighted by the delay's chances;
@@ -36,7 +38,7 @@ import numpy as np
 from plants.preference import Peak, Preference
 from plants.social import SocialPositioning
 from uwl.analysis.competence import walks_to_competence
-from uwl.baselines import Coach, Tamer, TamerConfig
+from uwl.baselines import Coach, CoachConfig, Tamer, TamerConfig
 from uwl.config import LearnerConfig
 from uwl.controller import Controller
 from uwl.lab.reproduce import ReproduceOptions
@@ -133,19 +135,39 @@ def clicks_given(teacher: Teacher) -> int:
     return int(inner.counts["rewarding"] + inner.counts["penalising"])
 
 
+def learner_config(method: str, plant: SocialPositioning, setting: PersonSetting
+                   ) -> LearnerConfig:
+    """The configuration of ``uwl`` or ``uwl-thesis`` for a person on a plant: ``uwl`` is
+    :meth:`LearnerConfig.for_people` with every delay weighted by its chance,
+    ``uwl-thesis`` the thesis's rules 6-3 and 6-4."""
+    delay = setting.delay()
+    if method == "uwl-thesis":
+        return LearnerConfig(binary_feedback=True)
+    credit = (1.0,) if delay is None else tuple(delay.weights(plant.dt).tolist())
+    return LearnerConfig.for_people(credit)
+
+
 def controller(method: str, plant: SocialPositioning, setting: PersonSetting, seed: int
                ) -> Controller:
     """The controller of a method, set for the person's delay where it uses one."""
     delay = setting.delay()
     if method in ("uwl", "uwl-thesis"):
-        credit = (1.0,) if delay is None or method == "uwl-thesis" else \
-            delay.credit_window(plant.dt)
-        return Learner(plant, LearnerConfig(binary_feedback=True, credit_weights=credit),
-                       seed=seed)
+        return Learner(plant, learner_config(method, plant, setting), seed=seed)
     if method == "tamer":
         weights = (1.0,) if delay is None else tuple(delay.weights(plant.dt).tolist())
         return Tamer(plant, TamerConfig(credit_weights=weights), seed=seed)
     return Coach(plant, seed=seed)
+
+
+def method_settings(method: str) -> list[Any]:
+    """What a method's numbers depend on besides the seed and budget, per person: the
+    learner's configuration for uwl, the baseline's for TAMER and COACH (the cache key)."""
+    plant = SocialPositioning("one-peak")
+    if method in ("uwl", "uwl-thesis"):
+        return [learner_config(method, plant, s).to_dict() for s in PEOPLE]
+    if method == "tamer":
+        return [TamerConfig().to_dict()]
+    return [CoachConfig().to_dict()]
 
 
 def phase(ctrl: Controller, plant: SocialPositioning, teacher: Teacher, budget: Budget,
@@ -164,11 +186,13 @@ def phase(ctrl: Controller, plant: SocialPositioning, teacher: Teacher, budget: 
             "clicks": clicks[-1]}
 
 
-def run_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
-    """One seed: every method with every person, and the preference change."""
-    folder = seed_dir(out, seed)
+def run_method(seed: int, method: str, out: Path, budget: Budget) -> dict[str, Any]:
+    """One seed of one method: every person, and the preference change; cached per method,
+    so that a change of one method's settings reruns that method alone."""
+    folder = seed_dir(out, seed) / method
     key = {"protocol": "teachers", "budget": budget.to_json(), "seed": seed,
-           "people": [asdict(p) for p in PEOPLE], "methods": list(METHODS)}
+           "people": [asdict(p) for p in PEOPLE], "method": method,
+           "settings": method_settings(method)}
     hit = cached_seed(folder, key)
     if hit is not None:
         return hit
@@ -176,28 +200,33 @@ def run_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
     folder.mkdir(parents=True, exist_ok=True)
     rows: dict[str, Any] = {}
     for setting in PEOPLE:
-        rows[setting.name] = {}
-        for method in METHODS:
-            plant = SocialPositioning("one-peak")
-            teacher = person_for(setting, plant, 1000 + seed)
-            rows[setting.name][method] = phase(controller(method, plant, setting, seed),
-                                               plant, teacher, budget, seed)
-    change: dict[str, Any] = {}
-    for method in METHODS:
-        first = SocialPositioning("one-peak")
-        ctrl = controller(method, first, CHANGE, seed)
-        before = phase(ctrl, first, person_for(CHANGE, first, 1000 + seed), budget, seed)
-        second = SocialPositioning(own_preference())
-        if isinstance(ctrl, Learner):
-            ctrl = ctrl.clone(plant=second)
-        elif isinstance(ctrl, (Tamer, Coach)):
-            ctrl.plant = second
-        after = phase(ctrl, second, person_for(CHANGE, second, 3000 + seed), budget,
-                      seed + 500)
-        change[method] = {"before": before, "after": after}
-    metrics = {"rows": rows, "change": change, "cpu_s": round(cpu_seconds() - start, 2)}
-    write_json(folder / "results.json", {"seed": seed, **metrics})
+        plant = SocialPositioning("one-peak")
+        teacher = person_for(setting, plant, 1000 + seed)
+        rows[setting.name] = phase(controller(method, plant, setting, seed), plant, teacher,
+                                   budget, seed)
+    first = SocialPositioning("one-peak")
+    ctrl = controller(method, first, CHANGE, seed)
+    before = phase(ctrl, first, person_for(CHANGE, first, 1000 + seed), budget, seed)
+    second = SocialPositioning(own_preference())
+    if isinstance(ctrl, Learner):
+        ctrl = ctrl.clone(plant=second)
+    elif isinstance(ctrl, (Tamer, Coach)):
+        ctrl.plant = second
+    after = phase(ctrl, second, person_for(CHANGE, second, 3000 + seed), budget, seed + 500)
+    metrics = {"rows": rows, "change": {"before": before, "after": after},
+               "cpu_s": round(cpu_seconds() - start, 2)}
     store_seed(folder, key, metrics)
+    return metrics
+
+
+def run_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
+    """One seed: every method with every person, and the preference change."""
+    per_method = {m: run_method(seed, m, out, budget) for m in METHODS}
+    metrics = {"rows": {s.name: {m: per_method[m]["rows"][s.name] for m in METHODS}
+                        for s in PEOPLE},
+               "change": {m: per_method[m]["change"] for m in METHODS},
+               "cpu_s": round(sum(per_method[m]["cpu_s"] for m in METHODS), 2)}
+    write_json(seed_dir(out, seed) / "results.json", {"seed": seed, **metrics})
     return metrics
 
 

@@ -1,0 +1,126 @@
+"""Evidence per cell and penalties heard on one move (uwl.credit), hand-worked and as rules."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from uwl import UwlInputError
+from uwl.config import LearnerConfig
+from uwl.credit import evidence_step, penalised
+from uwl.memory import TrainingMemory
+
+
+def small_memory() -> TrainingMemory:
+    """A 10 x 10 grid over [0, 100]^2: cells are 10 wide, two control axes."""
+    return TrainingMemory([0.0, 0.0], [100.0, 100.0], 10, 2)
+
+
+def test_evidence_step_by_hand() -> None:
+    # W = 2, s = 0.5: rate 0.5 / 2.5 = 0.2, W' = 2.5; with the cap 2.2, W' = 2.2
+    assert evidence_step(2.0, 0.5, 5.0) == pytest.approx((0.2, 2.5))
+    assert evidence_step(2.0, 0.5, 2.2) == pytest.approx((0.2, 2.2))
+    assert evidence_step(0.0, 0.3, 5.0) == pytest.approx((1.0, 0.3))  # a new cell: all
+
+
+@pytest.mark.parametrize("args", [(-1.0, 0.5, 5.0), (0.0, 0.0, 5.0), (0.0, 1.5, 5.0),
+                                  (0.0, 0.5, 0.0), (float("nan"), 0.5, 5.0)])
+def test_evidence_step_refuses_bad_values(args: tuple[float, float, float]) -> None:
+    with pytest.raises(UwlInputError):
+        evidence_step(*args)
+
+
+def test_one_wrong_click_moves_an_agreed_target_a_quarter_of_the_way() -> None:
+    mem = small_memory()
+    x = np.array([12.0, 37.0])
+    for k in range(3):  # three clicks for the same move: W = 3
+        mem.binary_reward(k, x, np.array([4.0, -2.0]), evidence=5.0)
+    assert mem.evidence((1, 3)) == 3.0
+    # a fourth, for the opposite move: (4, -2) + 1/4 ((-4, 2) - (4, -2)) = (2, -1)
+    up = mem.binary_penalty(3, x, np.array([-4.0, 2.0]), evidence=5.0)
+    assert (up.rule, up.old_target, up.new_target) == ("6-4", (4.0, -2.0), (2.0, -1.0))
+    assert mem.evidence((1, 3)) == 4.0
+    # without evidence the latest click wins (6-4 as written)
+    plain = small_memory()
+    plain.binary_reward(0, x, np.array([4.0, -2.0]))
+    assert plain.binary_penalty(1, x, np.array([-4.0, 2.0])).new_target == (-4.0, 2.0)
+
+
+def test_the_cap_keeps_the_newest_click_a_share() -> None:
+    mem = small_memory()
+    x = np.array([55.0, 5.0])
+    for k in range(20):
+        mem.binary_reward(k, x, np.array([1.0, 1.0]), evidence=2.0)
+    assert mem.evidence((5, 0)) == 2.0
+    # W = 2 (capped): the next click moves it 1/3 of the way, (1, 1) + ((4, 1) - (1, 1)) / 3
+    up = mem.binary_reward(20, x, np.array([4.0, 1.0]), evidence=2.0)
+    assert up.new_target == pytest.approx((2.0, 1.0))
+
+
+def test_a_refused_click_changes_nothing() -> None:
+    mem = small_memory()
+    x = np.array([12.0, 37.0])
+    mem.binary_reward(0, x, np.array([4.0, -2.0]), evidence=5.0)
+    with pytest.raises(UwlInputError):
+        mem.binary_reward(1, x, np.array([np.nan, 0.0]), evidence=5.0)
+    with pytest.raises(UwlInputError):
+        mem.binary_reward(1, x, np.array([1.0, 0.0]), share=0.0, evidence=5.0)
+    assert mem.evidence((1, 3)) == 1.0
+    assert tuple(mem.target((1, 3))) == (4.0, -2.0)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.tuples(st.floats(-5, 5), st.floats(-5, 5), st.floats(0.01, 1.0)),
+                min_size=1, max_size=12))
+def test_below_the_cap_the_target_is_the_credit_weighted_mean(
+        clicks: list[tuple[float, float, float]]) -> None:
+    mem = small_memory()
+    x = np.array([12.0, 37.0])
+    for k, (a, b, s) in enumerate(clicks):
+        mem.binary_reward(k, x, np.array([a, b]), share=s, evidence=1e9)
+    ys = np.array([[a, b] for a, b, _ in clicks])
+    ws = np.array([s for _, _, s in clicks])
+    assert mem.target((1, 3)) == pytest.approx(ws @ ys / ws.sum(), abs=1e-9)
+    assert mem.evidence((1, 3)) == pytest.approx(ws.sum())
+    # and it stays inside the box of the clicked moves, whatever the cap
+    capped = small_memory()
+    for k, (a, b, s) in enumerate(clicks):
+        capped.binary_reward(k, x, np.array([a, b]), share=s, evidence=0.5)
+    t = capped.target((1, 3))
+    assert np.all(t >= ys.min(axis=0) - 1e-9) and np.all(t <= ys.max(axis=0) + 1e-9)
+    assert capped.evidence((1, 3)) <= 0.5
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.lists(st.floats(0.01, 1.0), min_size=1, max_size=5))
+def test_penalties_go_to_the_window_the_heard_move_or_nowhere(shares: list[float]) -> None:
+    credited = [(s, f"move {i}") for i, s in enumerate(shares)]
+    heard = credited[-1][1]
+    assert penalised(credited, heard, "window") == credited
+    assert penalised(credited, heard, "heard") == [(1.0, heard)]
+    assert penalised(credited, heard, "none") == []
+
+
+def test_the_round_trip_keeps_each_cells_credit() -> None:
+    mem = small_memory()
+    mem.binary_reward(0, np.array([12.0, 37.0]), np.array([4.0, -2.0]), share=0.5,
+                      evidence=5.0)
+    copy = small_memory()
+    copy.load_arrays(mem.to_arrays())
+    assert copy.evidence((1, 3)) == 0.5
+    older = {k: v for k, v in mem.to_arrays().items() if k != "evidence"}
+    copy.load_arrays(older)  # a checkpoint from before evidence weighs no clicks
+    assert copy.evidence((1, 3)) == 0.0
+
+
+def test_config_checks_and_leaves_the_defaults_out() -> None:
+    assert "click_evidence" not in LearnerConfig().to_dict()
+    assert "penalty_credit" not in LearnerConfig().to_dict()
+    cfg = LearnerConfig(binary_feedback=True, click_evidence=5.0, penalty_credit="heard")
+    assert LearnerConfig.from_dict(cfg.to_dict()) == cfg
+    with pytest.raises(UwlInputError, match="click_evidence"):
+        LearnerConfig(click_evidence=-1.0)
+    with pytest.raises(UwlInputError, match="penalty_credit"):
+        LearnerConfig(penalty_credit="late")  # type: ignore[arg-type]
