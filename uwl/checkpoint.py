@@ -401,6 +401,10 @@ def check_content(meta: dict[str, Any], arrays: dict[str, np.ndarray],
     p = len(_array(arrays, "mem_cells", (None, n), "iu"))
     _array(arrays, "mem_targets", (p, m), "f")
     _array(arrays, "mem_gains", (p,), "f")
+    if "mem_evidence" in arrays:  # a checkpoint from before uwl.credit weighs no clicks
+        if np.any(_array(arrays, "mem_evidence", (p,), "f") < 0):
+            raise UwlInputError("the array mem_evidence holds negative credit")
+        expected.add("mem_evidence")
     u = len(_array(arrays, "mem_update_step", (None,), "iu"))
     _array(arrays, "mem_update_cell", (u, n), "iu")
     _array(arrays, "mem_update_rule", (u,), "iu")

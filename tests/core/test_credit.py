@@ -124,3 +124,13 @@ def test_config_checks_and_leaves_the_defaults_out() -> None:
         LearnerConfig(click_evidence=-1.0)
     with pytest.raises(UwlInputError, match="penalty_credit"):
         LearnerConfig(penalty_credit="late")  # type: ignore[arg-type]
+
+
+def test_for_people_weighs_clicks_and_leaves_the_thesis_rule_the_default() -> None:
+    cfg = LearnerConfig.for_people((0.5, 1.0, 1.0, 0.5))
+    assert (cfg.binary_feedback, cfg.credit_weights, cfg.click_evidence,
+            cfg.penalty_credit, cfg.exploration) == \
+        (True, (0.5, 1.0, 1.0, 0.5), 5.0, "none", 0.15)
+    plain = LearnerConfig(binary_feedback=True)
+    assert (plain.click_evidence, plain.penalty_credit) == (0.0, "window")
+    assert LearnerConfig.faithful().click_evidence == 0.0
