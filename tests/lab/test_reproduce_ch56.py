@@ -215,6 +215,16 @@ def test_teachers_runs_every_method_with_every_person(tmp_path: Path) -> None:
     assert 0 <= clicks <= 60
     text = page(summary)
     assert "| oracle, 5%, on time |" in text and "## A change of preference" in text
+    # each method is cached apart, under a key that holds its own settings: a rerun reads
+    # every method back, and a change of uwl's configuration reruns uwl alone
+    from uwl.lab.reproduce.teachers import QUICK, method_settings, run_method
+
+    stored = (out / "seed-0" / "uwl" / "metrics.json").stat().st_mtime_ns
+    again = run_method(0, "uwl", out, QUICK)
+    assert all(again["rows"][p.name] == seed["rows"][p.name]["uwl"] for p in PEOPLE) and \
+        (out / "seed-0" / "uwl" / "metrics.json").stat().st_mtime_ns == stored
+    assert method_settings("uwl") != method_settings("uwl-thesis")
+    assert all(s["penalty_credit"] == "none" for s in method_settings("uwl"))
 
 
 def test_quick_labels_only_summaries_with_verdicts() -> None:

@@ -29,6 +29,7 @@ steps and clicks until competent again.
 
 from __future__ import annotations
 
+import json
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, ClassVar
@@ -193,6 +194,7 @@ def run_method(seed: int, method: str, out: Path, budget: Budget) -> dict[str, A
     key = {"protocol": "teachers", "budget": budget.to_json(), "seed": seed,
            "people": [asdict(p) for p in PEOPLE], "method": method,
            "settings": method_settings(method)}
+    key = json.loads(json.dumps(key))  # as the stored key reads back: tuples are lists
     hit = cached_seed(folder, key)
     if hit is not None:
         return hit
