@@ -8,7 +8,8 @@ One module per concept:
 - :mod:`~plants.pioneer.estimation`: displacements, heading and ``p`` (App. VI);
 - :mod:`~plants.pioneer.controller`: desired speeds (VI-11, VI-12, 7-1), feed-forward;
 - :mod:`~plants.pioneer.loop`: the behaviour loop of 7.3 (no simulation inside);
-- :mod:`~plants.pioneer.people`: a standing person and a corridor walker;
+- :mod:`~plants.pioneer.people`: a standing person, a corridor walker, and one who reacts
+  to the robot (a social force);
 - :mod:`~plants.pioneer.simulation`: the world the loop drives in simulation;
 - :mod:`~plants.pioneer.plant`: the social positioning plant on the robot;
 - :mod:`~plants.pioneer.teacher`: teachers who judge the robot's true position;
@@ -29,17 +30,58 @@ from plants.pioneer.loop import (
     coordinate,
 )
 from plants.pioneer.metrics import RunMetrics, measure
-from plants.pioneer.people import CorridorWalker, StandingPerson, WalkerParams
-from plants.pioneer.plant import PioneerSocialPositioning, TickTrace, standing, walking
+from plants.pioneer.people import (
+    CorridorWalker,
+    ReactingWalker,
+    SocialForceParams,
+    StandingPerson,
+    WalkerParams,
+)
+from plants.pioneer.plant import (
+    PioneerSocialPositioning,
+    TickTrace,
+    reacting,
+    standing,
+    walking,
+)
 from plants.pioneer.robot import PioneerRobot, Pose, RobotParams
 from plants.pioneer.sensor import Readings, TetherSensor
 from plants.pioneer.simulation import World
 from plants.pioneer.teacher import SeesTheRobot, TruePositionTeacher
 
-__all__ = ["BehaviourLoop", "Blackboard", "ControllerParams", "CorridorWalker",
-           "EmergencyStop", "Estimate", "PioneerRobot", "PioneerSocialPositioning", "Pose",
-           "Proposal", "RawSample", "Readings", "RobotIO", "RobotParams", "RunMetrics",
-           "SeesTheRobot", "SocialController", "SocialPositioningBehaviour", "SpeedProfile",
-           "StandingPerson", "TetherSensor", "TickTrace", "TruePositionTeacher", "WalkerParams",
-           "WindowEstimator", "World", "closing_speed", "coordinate", "measure", "standing",
-           "walking"]
+__all__ = [
+    "BehaviourLoop",
+    "Blackboard",
+    "ControllerParams",
+    "CorridorWalker",
+    "EmergencyStop",
+    "Estimate",
+    "PioneerRobot",
+    "PioneerSocialPositioning",
+    "Pose",
+    "Proposal",
+    "RawSample",
+    "ReactingWalker",
+    "Readings",
+    "RobotIO",
+    "RobotParams",
+    "RunMetrics",
+    "SeesTheRobot",
+    "SocialController",
+    "SocialForceParams",
+    "SocialPositioningBehaviour",
+    "SpeedProfile",
+    "StandingPerson",
+    "TetherSensor",
+    "TickTrace",
+    "TruePositionTeacher",
+    "WalkerParams",
+    "WindowEstimator",
+    "World",
+    "closing_speed",
+    "coordinate",
+    "measure",
+    "reacting",
+    "standing",
+    "walking",
+]

@@ -28,6 +28,29 @@ over one step, ``s_h / window_s × step_s`` (App. VI's ``s_h``), is added to ``s
 person moves, so that a robot at its place in the person's frame keeps walking with them.
 The profile then applies to the behaviour's part only: cutting the sum would leave the
 robot a little slower than the person at every step (1% at 0.9 m/s), a gap that grows.
+
+The following law (new, ``tracking``): VI-11 steers at ``c_ω = 1/4`` of the heading
+error per second and drives at the full asked speed whatever the heading, which beside a
+standing person is a gentle approach, and behind a walking person overshoots every stop
+and turn (measured behind the corridor walker, with the taught displacement in place of
+the learner: 14% of the time at the top step, 21% with a noise-free sensor; the following
+law with the wall and the servo, 31%; ``docs/choices.md``).
+With ``tracking`` the robot tracks a velocity instead. The learnt displacement is a rate
+of change of ``p`` in the person's frame, ``ṗ = μ̃ / step_s``; since
+``p = T(-θ_h)(r - h)``, the robot's velocity that makes it is
+
+    ``ṙ = ḣ + T(θ_h)(ṗ + ω_h J p)``, ``J = [[0, -1], [1, 0]]``,
+
+the person's velocity, the asked change, and the motion a place fixed in the person's
+frame has while the person turns. In the robot's frame ``ḣ`` is the estimator's filtered
+:attr:`~plants.pioneer.estimation.Estimate.v_h` (taken in full above 400 mm/s, not at all
+below 200 mm/s, so that a standing person's noise is not followed) and ``T(θ_h)`` is
+``T(β)``. The unicycle then drives the projection of that velocity on its heading,
+``v = |u| cos α``, and turns at ``ω = k_θ α`` (``turn_gain = 2`` per second), ``α`` the
+angle of the velocity from its heading; with ``backward``, a velocity behind the robot
+of at most ``backward_max_mm_s`` is driven backwards (7-1) with ``α`` taken from its tail,
+and a faster one is turned to. Without ``backward`` a robot asked to go behind itself
+turns on the spot.
 """
 
 from __future__ import annotations
@@ -94,9 +117,24 @@ class ControllerParams:
     """The largest ``|ω_d|`` (rad/s)."""
     profile: SpeedProfile = SpeedProfile()
     """The speed profile ``P``."""
+    tracking: bool = False
+    """Whether to use the following law (see the module) in place of VI-11 (new)."""
+    turn_gain: float = 2.0
+    """``k_θ`` of the following law: the turn rate per radian of heading error (1/s)."""
+    backward_max_mm_s: float = 500.0
+    """The following law drives backwards only at most this fast (mm/s)."""
+    follow_low_mm_s: float = 200.0
+    """The following law ignores a person's estimated speed below this (mm/s)..."""
+    follow_high_mm_s: float = 400.0
+    """...and takes it in full above this, in between a linear share (mm/s)."""
 
     def __post_init__(self) -> None:
-        for name in ("c_v", "c_omega", "c_omega_back", "step_s", "v_max", "omega_max"):
+        if not self.follow_high_mm_s > self.follow_low_mm_s >= 0:
+            raise UwlInputError(f"ControllerParams needs follow_high_mm_s > follow_low_mm_s "
+                                f">= 0, got {self.follow_high_mm_s!r}, "
+                                f"{self.follow_low_mm_s!r}")
+        for name in ("c_v", "c_omega", "c_omega_back", "step_s", "v_max", "omega_max",
+                     "turn_gain", "backward_max_mm_s"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise UwlInputError(f"ControllerParams.{name} must be positive, got {value!r}")
@@ -134,6 +172,8 @@ class SocialController:
             The displacement to make over one step, in the robot's frame (mm).
         """
         p = self.params
+        if p.tracking:
+            return self._follow(estimate, np.asarray(mu, dtype=np.float64))
         s_d = rotation(estimate.beta) @ np.asarray(mu, dtype=np.float64)
         if p.feed_forward:
             size = float(np.hypot(*s_d))
@@ -142,6 +182,41 @@ class SocialController:
             if estimate.moving and estimate.window_s > 0:
                 s_d = s_d + estimate.s_h / estimate.window_s * p.step_s
         return s_d
+
+    def _follow(self, estimate: Estimate, mu: np.ndarray) -> np.ndarray:
+        """The following law's ``s_d``: ``ṙ`` of the module over one step, robot frame."""
+        p = self.params
+        size = float(np.hypot(*mu))
+        if size > 0:  # the profile applies to the behaviour's part, as with feed-forward
+            mu = mu * (p.profile(size / p.step_s) * p.step_s / size)
+        p_now = np.asarray(estimate.p, dtype=np.float64)
+        rate = mu / p.step_s + estimate.omega_h * np.array([-p_now[1], p_now[0]])
+        u = rotation(estimate.beta) @ rate
+        speed = float(np.hypot(*estimate.v_h))
+        share = min(1.0, max(0.0, (speed - p.follow_low_mm_s)
+                             / (p.follow_high_mm_s - p.follow_low_mm_s)))
+        s_d: np.ndarray = (u + share * estimate.v_h) * p.step_s
+        return s_d
+
+    def _track(self, sx: float, sy: float) -> tuple[float, float]:
+        """The following law's ``(v, ω)`` for the velocity ``s_d / step_s``."""
+        p = self.params
+        ux, uy = sx / p.step_s, sy / p.step_s
+        speed = math.hypot(ux, uy)
+        if speed == 0.0:
+            return 0.0, 0.0
+        alpha = math.atan2(uy, ux)
+        if abs(alpha) > math.pi / 2:
+            if p.backward and speed <= p.backward_max_mm_s:  # 7-1: steer by the tail
+                alpha = alpha - math.pi if alpha > 0 else alpha + math.pi
+                v = ux
+            else:
+                v = 0.0  # behind: turn towards it on the spot
+        else:
+            v = ux
+        omega = p.turn_gain * alpha
+        return (max(-p.v_max, min(p.v_max, v)),
+                max(-p.omega_max, min(p.omega_max, omega)))
 
     def command(self, s_d: np.ndarray) -> tuple[float, float]:
         """``(v_d, ω_d)`` for the displacement ``s_d`` (robot frame), within the limits.
@@ -160,6 +235,8 @@ class SocialController:
         sx, sy = float(s_d[0]), float(s_d[1])
         if not (math.isfinite(sx) and math.isfinite(sy)):
             raise UwlInputError(f"s_d must be finite, got {[sx, sy]}")
+        if p.tracking:
+            return self._track(sx, sy)
         asked = math.hypot(sx, sy) / p.step_s
         # with feed-forward, target() has already profiled the behaviour's part
         speed = p.c_v * (asked if p.feed_forward else p.profile(asked))

@@ -26,13 +26,22 @@ Choices (the thesis is silent)
     gain ``heading_gain = 0.3`` per tick, so that one noisy window does not turn the whole
     frame. The start heading is given
     (the thesis's experiments start with robot and person facing the same way, 7.4).
+
+The person's motion (new, for the following controller)
+    App. VI's ``s_h / window_s`` is the person's velocity, but the jitter of the two
+    readings it differences (60 mm per axis) puts about 170 mm/s of noise on each axis.
+    :attr:`Estimate.v_h` is that velocity through a first-order filter of time constant
+    ``motion_tau_s = 0.5`` s, kept in the robot's frame (turned by the robot's own turn each
+    tick): about half the noise, 0.5 s of lag. :attr:`Estimate.omega_h` is the person's
+    turn rate, the change the measurement makes to ``β`` (the robot's own turn taken out),
+    through the same filter; 0 while the person stands.
 """
 
 from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from itertools import pairwise
 
 import numpy as np
@@ -100,6 +109,10 @@ class Estimate:
     """Whether the person moved at least ``min_move_mm`` over the last ``confirm`` windows."""
     window_s: float
     """The window's duration (s); ``s_h / window_s`` is the person's velocity."""
+    v_h: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    """The person's velocity (mm/s), filtered (see the module); robot frame."""
+    omega_h: float = 0.0
+    """The person's turn rate (rad/s), filtered; 0 while they stand."""
 
 
 class WindowEstimator:
@@ -117,10 +130,13 @@ class WindowEstimator:
         The share of a new heading measurement taken each tick, in (0, 1].
     confirm
         Ticks running the person must move before ``β`` is re-measured.
+    motion_tau_s
+        The time constant of the filters of :attr:`Estimate.v_h` and
+        :attr:`Estimate.omega_h` (s).
     """
 
     def __init__(self, window: int = 5, tick: float = TICK_S, min_move_mm: float = 250.0,
-                 heading_gain: float = 0.3, confirm: int = 3):
+                 heading_gain: float = 0.3, confirm: int = 3, motion_tau_s: float = 0.5):
         if not isinstance(window, int) or window < 1:
             raise UwlInputError(f"window must be an integer >= 1, got {window!r}")
         if not 0.0 < heading_gain <= 1.0:
@@ -133,20 +149,29 @@ class WindowEstimator:
             raise UwlInputError(f"confirm must be an integer >= 1, got {confirm!r}")
         self.min_move_mm, self.heading_gain = float(min_move_mm), float(heading_gain)
         self.confirm = confirm
+        if not (math.isfinite(motion_tau_s) and motion_tau_s > 0):
+            raise UwlInputError(f"motion_tau_s must be > 0, got {motion_tau_s!r}")
+        self.motion_gain = min(1.0, self.tick / float(motion_tau_s))
+        self._v_h = np.zeros(2)
+        self._omega_h = 0.0
         self._moving_for = 0
         self._samples: deque[tuple[np.ndarray, float, float]] = deque(maxlen=window + 1)
         self.beta = 0.0
 
-    def reset(self, beta: float = 0.0) -> None:
+    def reset(self, beta: float = 0.0, v_h: np.ndarray | None = None) -> None:
         """Forget the history and take ``beta`` as the person's heading.
 
         Parameters
         ----------
         beta
             The person's heading from the robot's (rad).
+        v_h
+            The person's velocity (mm/s, robot frame), known at the start; ``None``: 0.
         """
         self._samples.clear()
         self._moving_for = 0
+        self._v_h = np.zeros(2) if v_h is None else np.asarray(v_h, dtype=np.float64).copy()
+        self._omega_h = 0.0
         self.beta = wrap_angle(float(beta))
 
     def update(self, v: float, omega: float, q: np.ndarray) -> Estimate:
@@ -187,9 +212,20 @@ class WindowEstimator:
         self.beta = wrap_angle(self.beta - last_turn)
         self._moving_for = self._moving_for + 1 if np.hypot(*s_h) >= self.min_move_mm else 0
         moving = self._moving_for >= self.confirm
+        beta_before = self.beta
         if moving:
             measured = math.atan2(s_h[1], s_h[0])  # VI-10
             self.beta = wrap_angle(self.beta + self.heading_gain
                                    * wrap_angle(measured - self.beta))
         p = rotation(-self.beta) @ (-qk)  # VI-9
-        return Estimate(qk, s_r, s_h, self.beta, p, moving, (len(samples) - 1) * self.tick)
+        window_s = (len(samples) - 1) * self.tick
+        a = self.motion_gain
+        # the filtered velocity lives in the robot's frame, which turned by last_turn
+        v_now = s_h / window_s if window_s > 0 else np.zeros(2)
+        self._v_h = (1 - a) * (rotation(-last_turn) @ self._v_h) + a * v_now
+        # β was already turned against the robot's turn: what the measurement adds is the
+        # person's own turn in the global frame
+        turn_h = wrap_angle(self.beta - beta_before) / self.tick if moving else 0.0
+        self._omega_h = (1 - a) * self._omega_h + a * turn_h
+        return Estimate(qk, s_r, s_h, self.beta, p, moving, window_s, self._v_h.copy(),
+                        self._omega_h)

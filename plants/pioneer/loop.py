@@ -137,16 +137,58 @@ class SocialPositioningBehaviour:
         ``p -> μ̃(p)`` (mm); ``None``: use :attr:`mu` as set.
     period
         Ticks between questions to ``policy`` (10: one learning step of 1 s).
+    bounds
+        ``(low, high)``, the region of ``p`` (mm): with it the behaviour never asks to
+        leave the region, as the ideal plant's wall stops the robot at its edge (5-5):
+        each tick ``μ̃`` is clipped to ``[low - p, high - p]`` on each axis, so that a
+        robot outside the region (the estimate's noise, the person's turn) is asked back
+        in. ``None``: no wall.
+    servo_gain
+        With a gain (1/s), :meth:`hold` sets a place ``p_goal`` in the person's frame,
+        and each tick the behaviour asks for ``μ̃ = servo_gain · step_s · (p_goal - p)``
+        (at most ``servo_max`` per axis): a position servo in the person's frame, which
+        takes back within the step what the person's motion, a stop or a turn moved the
+        robot by. ``None``: ``μ̃`` is held as set (the thesis's behaviour).
+    servo_max
+        The largest ``|μ̃|`` per axis the servo asks for (mm per step).
     """
 
     name = "social positioning"
 
     def __init__(self, controller: SocialController,
-                 policy: Callable[[np.ndarray], np.ndarray] | None = None, period: int = 10):
+                 policy: Callable[[np.ndarray], np.ndarray] | None = None, period: int = 10,
+                 bounds: tuple[np.ndarray, np.ndarray] | None = None,
+                 servo_gain: float | None = None, servo_max: float = 1000.0):
         if period < 1:
             raise UwlInputError(f"period must be at least 1 tick, got {period}")
+        if servo_gain is not None and not (math.isfinite(servo_gain) and servo_gain > 0):
+            raise UwlInputError(f"servo_gain must be a positive number or None, got "
+                                f"{servo_gain!r}")
+        if not servo_max > 0:
+            raise UwlInputError(f"servo_max must be positive, got {servo_max!r}")
+        self.servo_gain, self.servo_max = servo_gain, float(servo_max)
+        self.goal: np.ndarray | None = None
         self.controller, self.policy, self.period = controller, policy, period
+        self.bounds = None if bounds is None else (np.asarray(bounds[0], dtype=np.float64),
+                                                   np.asarray(bounds[1], dtype=np.float64))
         self.mu = np.zeros(2)
+
+    def hold(self, p: np.ndarray, mu: np.ndarray) -> None:
+        """A new step from ``p``: hold ``μ̃ = mu``, or with the servo go to ``p + mu``
+        (inside the bounds, if any).
+
+        Parameters
+        ----------
+        p
+            The robot's position at the step's start, person frame (mm).
+        mu
+            The displacement asked for over the step (mm).
+        """
+        self.mu = np.asarray(mu, dtype=np.float64)
+        goal = np.asarray(p, dtype=np.float64) + self.mu
+        if self.bounds is not None:
+            goal = np.clip(goal, self.bounds[0], self.bounds[1])
+        self.goal = goal
 
     def run(self, board: Blackboard) -> Proposal | None:
         """Propose ``s_d = T(β) μ̃(p)``.
@@ -166,7 +208,14 @@ class SocialPositioningBehaviour:
             return None
         if self.policy is not None and board.tick % self.period == 0:
             self.mu = np.asarray(self.policy(est.p), dtype=np.float64)
-        return Proposal(self.name, self.controller.target(est, self.mu))
+        mu = self.mu
+        if self.servo_gain is not None and self.goal is not None:
+            step_s = self.controller.params.step_s
+            mu = np.clip(self.servo_gain * step_s * (self.goal - est.p), -self.servo_max,
+                         self.servo_max)
+        if self.bounds is not None:
+            mu = np.clip(mu, self.bounds[0] - est.p, self.bounds[1] - est.p)
+        return Proposal(self.name, self.controller.target(est, mu))
 
 
 class EmergencyStop:

@@ -4,8 +4,9 @@ A person is a pose that moves on :meth:`Person.advance`. The walker keeps to a c
 that turns: legs of 3 to 10 m at 0.8 to 1.4 m/s (a walking pace), joined by turns of 90°
 (one leg in three) or small bends of up to 30°, and after a leg, one time in four, a stop of
 1 to 4 s. A turn is walked as an arc at ``turn_rate = π/2`` rad/s; the pace changes at
-``accel = 1 m/s²`` at most (from a stop to 1.2 m/s in 1.2 s), and every walk starts from a
-stop. Every number is drawn from
+``accel = 1 m/s²`` at most (from a stop to 1.2 m/s in 1.2 s), into a stop too (the walker
+slows down over the leg's last ``v²/(2 accel)``, 0.7 m at 1.2 m/s, rather than stopping dead
+within a tick), and every walk starts from a stop. Every number is drawn from
 the walker's own generator, so a seed fixes the whole walk. The parameters are our choice:
 the thesis's experiments had a standing person only (7.4).
 """
@@ -109,10 +110,13 @@ class CorridorWalker:
         The start pose.
     params
         The ranges the walk is drawn from.
+    walking
+        Whether the walk starts at the first leg's pace, straight ahead (a walk already
+        under way), rather than from a stop.
     """
 
     def __init__(self, seed: int = 0, pose: Pose | None = None,
-                 params: WalkerParams | None = None):
+                 params: WalkerParams | None = None, walking: bool = False):
         self.params = params or WalkerParams()
         self.rng = np.random.default_rng(seed)
         self.pose = pose or Pose(0.0, 0.0, 0.0)
@@ -121,7 +125,10 @@ class CorridorWalker:
         self._turn_left = 0.0  # rad of the current turn still to walk
         self._stop_left = 0.0  # s of the current stop
         self._leg_speed = 0.0
+        self._stop_after = False  # whether the current leg ends in a stop
         self._new_leg()
+        if walking:  # under way: at the leg's pace, its turn already walked
+            self.speed, self._turn_left = self._leg_speed, 0.0
 
     def _new_leg(self) -> None:
         p, rng = self.params, self.rng
@@ -131,6 +138,12 @@ class CorridorWalker:
             self._turn_left = math.copysign(math.pi / 2, rng.random() - 0.5)
         else:
             self._turn_left = math.radians(float(rng.uniform(-p.bend_deg, p.bend_deg)))
+        self._stop_after = bool(rng.random() < p.stop_share)
+
+    def _pace(self, want: float, dt: float) -> float:
+        """The pace after ``dt`` seconds of changing towards ``want`` at ``accel``."""
+        step = self.params.accel * dt
+        return self.speed + max(-step, min(step, want - self.speed))
 
     def advance(self, dt: float) -> Pose:
         """Walk for ``dt`` seconds.
@@ -152,8 +165,15 @@ class CorridorWalker:
             if self._stop_left <= 0:
                 self._new_leg()
             return self.pose
-        # a person changes pace at most at ``accel``: starts from a stop take a second or so
-        self.speed += max(-p.accel * dt, min(p.accel * dt, self._leg_speed - self.speed))
+        # a person changes pace at most at ``accel``: starts from a stop take a second or
+        # so, and a stop is walked into over the braking distance (at least 100 mm/s until
+        # the leg's end, so that the leg ends)
+        want = self._leg_speed
+        if self._stop_after:
+            # a tick's worth of braking early, so that the pace keeps to the profile
+            brake = math.sqrt(2 * p.accel * max(self._left_mm, 0.0)) - p.accel * dt
+            want = min(want, max(100.0, brake))
+        self.speed = self._pace(want, dt)
         omega = 0.0
         if self._turn_left != 0.0:
             turn = math.copysign(min(abs(self._turn_left), p.turn_rate * dt), self._turn_left)
@@ -162,8 +182,164 @@ class CorridorWalker:
         self.pose = arc_step(self.pose, self.speed, omega, dt)
         self._left_mm -= self.speed * dt
         if self._left_mm <= 0 and self._turn_left == 0.0:
-            if self.rng.random() < p.stop_share:
+            if self._stop_after:
                 self._stop_left = float(self.rng.uniform(*p.stop_range))
             else:
                 self._new_leg()
+        return self.pose
+
+
+@dataclass(frozen=True)
+class SocialForceParams:
+    """The reacting walker's social force (see :class:`ReactingWalker`)."""
+
+    strength: float = 2100.0 * 1000.0
+    """``V⁰``, the repulsive potential's strength (mm²/s²): 2.1 m²/s² (Helbing & Molnár
+    1995)."""
+    range_mm: float = 300.0
+    """``σ``, the potential's range (mm): 0.3 m (Helbing & Molnár 1995)."""
+    relax_s: float = 0.5
+    """``τ``, the time a walker takes to return to their wanted velocity (s): 0.5 s
+    (Helbing & Molnár 1995)."""
+    behind_weight: float = 0.5
+    """``c``, the weight of a robot outside the field of view, behind the walker
+    (Helbing & Molnár 1995's ``c = 0.5``)."""
+    view_deg: float = 100.0
+    """Half the field of view (°): ``2φ = 200°`` (Helbing & Molnár 1995)."""
+    wait_mm: float = 1500.0
+    """A companion further than this pulls the walker back (mm): our choice."""
+    pull_per_s2: float = 2.0
+    """The pull per mm beyond ``wait_mm`` (1/s²), at most ``pull_max`` (our choice)."""
+    pull_max: float = 2000.0
+    """The largest pull (mm/s²): above ``accel`` a walker left far enough behind by the
+    robot slows down to a stop and waits."""
+
+    def __post_init__(self) -> None:
+        for name in ("strength", "range_mm", "relax_s", "view_deg", "pull_max"):
+            if not getattr(self, name) > 0:
+                raise UwlInputError(f"SocialForceParams.{name} must be positive, "
+                                    f"got {getattr(self, name)!r}")
+        if not (0 <= self.behind_weight <= 1 and self.wait_mm >= 0
+                and self.pull_per_s2 >= 0):
+            raise UwlInputError("behind_weight must lie in [0, 1], wait_mm and pull_per_s2 "
+                                "must be >= 0")
+
+
+class ReactingWalker(CorridorWalker):
+    """A corridor walker who reacts to the robot through a social force.
+
+    The walker wants to walk the corridor at the leg's pace, as :class:`CorridorWalker`;
+    the robot acts on them with two forces (per unit mass, mm/s²):
+
+    - **Repulsion** (Helbing & Molnár 1995, the circular specification): the gradient of
+      ``V(d) = V⁰ exp(-d / σ)``, ``d`` the distance between the centres, so
+      ``f = (V⁰ / σ) exp(-d / σ)`` away from the robot, weighted by ``c = 0.5`` when the
+      robot is outside the field of view of 200°;
+    - **Cohesion** (our choice, after the group attraction of Moussaïd et al. 2010,
+      "The walking behaviour of pedestrian social groups", PLoS ONE 5(4): e10047): a
+      robot the walker is walking with, further than ``wait_mm``, pulls them towards it
+      by ``pull_per_s2`` per mm beyond, at most ``pull_max``: a person slows down for a
+      robot that falls behind, as for a companion.
+
+    Along the walker's heading the pace relaxes towards the leg's with ``τ = 0.5 s``
+    (Helbing & Molnár 1995; at most ``accel``), plus the force's component (never below 0,
+    never above 1.3 times the leg's pace): a robot lagging ``Δ`` mm beyond ``wait_mm``
+    holds the walker ``τ · pull_per_s2 · Δ`` mm/s below their pace, so a walker wanting
+    1.1 m/s beside a robot at 0.5 m/s walks with it about 2.1 m apart, and one whose robot
+    lags more than 2 m (a pull above ``accel``) slows down and waits. Across the heading
+    the force drives a sideways velocity that relaxes back to 0 with ``τ``, so that the
+    walker steps aside but keeps to the corridor's line. A stopped walker waits where they
+    are. The robot is seen through :meth:`see`, which the simulation calls
+    every tick before :meth:`advance`.
+
+    Parameters
+    ----------
+    seed
+        Fixes every leg, turn and stop.
+    pose
+        The start pose.
+    params
+        The corridor's ranges.
+    force
+        The social force's constants.
+    walking
+        Whether the walk starts under way (see :class:`CorridorWalker`).
+    """
+
+    def __init__(self, seed: int = 0, pose: Pose | None = None,
+                 params: WalkerParams | None = None, force: SocialForceParams | None = None,
+                 walking: bool = False):
+        super().__init__(seed, pose, params, walking)
+        self.force_params = force or SocialForceParams()
+        self._robot: tuple[float, float] | None = None
+        self._side_speed = 0.0
+        self._force = np.zeros(2)
+
+    def see(self, robot: Pose) -> None:
+        """Where the robot is now.
+
+        Parameters
+        ----------
+        robot
+            The robot's pose.
+        """
+        self._robot = (robot.x, robot.y)
+
+    def social_force(self) -> np.ndarray:
+        """The robot's force on the walker (mm/s², global frame); 0 before :meth:`see`.
+
+        Returns
+        -------
+        numpy.ndarray
+            Repulsion plus cohesion.
+        """
+        if self._robot is None:
+            return np.zeros(2)
+        f = self.force_params
+        away = np.array([self.pose.x - self._robot[0], self.pose.y - self._robot[1]])
+        d = float(np.hypot(*away))
+        if d == 0.0:
+            return np.zeros(2)
+        n = away / d
+        heading = np.array([math.cos(self.pose.theta), math.sin(self.pose.theta)])
+        seen = float(-n @ heading) >= math.cos(math.radians(f.view_deg))
+        weight = 1.0 if seen else f.behind_weight
+        push = weight * f.strength / f.range_mm * math.exp(-d / f.range_mm)
+        pull = min(f.pull_max, f.pull_per_s2 * max(0.0, d - f.wait_mm))
+        out: np.ndarray = (push - pull) * n
+        return out
+
+    def _pace(self, want: float, dt: float) -> float:
+        """The pace relaxing towards ``want`` with ``τ`` (at most ``accel``), pushed and
+        pulled by the force along the heading."""
+        f, p = self.force_params, self.params
+        heading = np.array([math.cos(self.pose.theta), math.sin(self.pose.theta)])
+        relax = max(-p.accel, min(p.accel, (want - self.speed) / f.relax_s))
+        along = float(self._force @ heading)
+        return max(0.0, min(1.3 * self._leg_speed, self.speed + (relax + along) * dt))
+
+    def advance(self, dt: float) -> Pose:
+        """Walk for ``dt`` seconds under the robot's force.
+
+        Parameters
+        ----------
+        dt
+            The time (s).
+
+        Returns
+        -------
+        Pose
+            The new pose.
+        """
+        self._force = self.social_force()
+        heading = np.array([math.cos(self.pose.theta), math.sin(self.pose.theta)])
+        side = np.array([-heading[1], heading[0]])
+        pose = super().advance(dt)
+        if self._stop_left > 0:  # standing: they wait where they are
+            self._side_speed = 0.0
+            return pose
+        tau = self.force_params.relax_s
+        self._side_speed += (float(self._force @ side) - self._side_speed / tau) * dt
+        shift = self._side_speed * dt * side
+        self.pose = Pose(pose.x + float(shift[0]), pose.y + float(shift[1]), pose.theta)
         return self.pose

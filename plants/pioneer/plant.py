@@ -39,7 +39,7 @@ from numpy.typing import ArrayLike
 from plants.pioneer.controller import ControllerParams, SocialController
 from plants.pioneer.estimation import Estimate, WindowEstimator
 from plants.pioneer.loop import BehaviourLoop, EmergencyStop, SocialPositioningBehaviour
-from plants.pioneer.people import CorridorWalker, Person, StandingPerson
+from plants.pioneer.people import CorridorWalker, Person, ReactingWalker, StandingPerson
 from plants.pioneer.robot import Pose, RobotParams
 from plants.pioneer.sensor import TetherSensor
 from plants.pioneer.simulation import World, place_beside
@@ -82,6 +82,54 @@ def walking(seed: int) -> Person:
         The walker.
     """
     return CorridorWalker(seed=seed)
+
+
+def walking_on(seed: int) -> Person:
+    """A corridor walker already under way at the first leg's pace, drawn from ``seed``.
+
+    Parameters
+    ----------
+    seed
+        Fixes the walk.
+
+    Returns
+    -------
+    Person
+        The walker.
+    """
+    return CorridorWalker(seed=seed, walking=True)
+
+
+def reacting_on(seed: int) -> Person:
+    """A reacting walker already under way, drawn from ``seed``.
+
+    Parameters
+    ----------
+    seed
+        Fixes the walk.
+
+    Returns
+    -------
+    Person
+        The walker, :class:`~plants.pioneer.people.ReactingWalker`.
+    """
+    return ReactingWalker(seed=seed, walking=True)
+
+
+def reacting(seed: int) -> Person:
+    """A corridor walker who reacts to the robot (a social force), drawn from ``seed``.
+
+    Parameters
+    ----------
+    seed
+        Fixes the walk.
+
+    Returns
+    -------
+    Person
+        The walker, :class:`~plants.pioneer.people.ReactingWalker`.
+    """
+    return ReactingWalker(seed=seed)
 
 
 @dataclass
@@ -135,6 +183,24 @@ class PioneerSocialPositioning(SocialPositioning):
         Loop cycles per learning step (10: 1 s at 10 Hz).
     trace
         Whether to record every tick in :attr:`trace`.
+    walls
+        Whether the region's edge is a wall for the robot too: the social positioning
+        behaviour does not ask to leave it (its ``bounds``), as the ideal plant stops at
+        it. Off by default (the thesis's robot had none).
+    servo_gain
+        With a gain (1/s), each step is a place to reach, ``p + y`` (inside the region
+        with ``walls``), held by the behaviour's position servo
+        (:class:`~plants.pioneer.loop.SocialPositioningBehaviour`); ``None`` holds ``y`` as
+        a rate for the step (the thesis's behaviour).
+    hold_place
+        With the servo, whether a step starts from the place the last step was to reach
+        (kept within ``K`` per axis of the estimate) rather than from the estimate: the
+        robot holds where it was told to be, so that what the person's motion moved it
+        by is taken back over the next steps too, as on the ideal plant, where nothing
+        moves the robot but ``y``.
+    odometry
+        ``(scale, noise)`` of the reported speeds (:class:`~plants.pioneer.simulation.World`);
+        ``(0, 0)`` reports the true speeds.
 
     Raises
     ------
@@ -147,7 +213,9 @@ class PioneerSocialPositioning(SocialPositioning):
                  robot: RobotParams | None = None, controller: ControllerParams | None = None,
                  sensor: TetherSensor | None = None,
                  estimator: Callable[[], WindowEstimator] = WindowEstimator,
-                 ticks_per_step: int = 10, trace: bool = False):
+                 ticks_per_step: int = 10, trace: bool = False, walls: bool = False,
+                 odometry: tuple[float, float] = (0.0, 0.0),
+                 servo_gain: float | None = None, hold_place: bool = False):
         super().__init__(preference)
         if not isinstance(ticks_per_step, int) or ticks_per_step < 1:
             raise UwlInputError(f"ticks_per_step must be an integer >= 1, got {ticks_per_step!r}")
@@ -157,11 +225,16 @@ class PioneerSocialPositioning(SocialPositioning):
         self.sensor = sensor or TetherSensor()
         self.make_estimator = estimator
         self.ticks_per_step = ticks_per_step
+        self.walls = bool(walls)
+        self.odometry = (float(odometry[0]), float(odometry[1]))
+        self.servo_gain = servo_gain
+        self.hold_place = bool(hold_place)
         self.trace: TickTrace | None = TickTrace() if trace else None
         self.world: World | None = None
         self.loop: BehaviourLoop | None = None
         self._social: SocialPositioningBehaviour | None = None
         self._last: FloatArray | None = None
+        self._ref: FloatArray | None = None  # the place the last step was to reach
         self.true_p_start: FloatArray = np.full(2, np.nan)
         """The robot's true position in the person's frame when the last step began (mm)."""
 
@@ -182,13 +255,25 @@ class PioneerSocialPositioning(SocialPositioning):
         s = self._placement_seed(x)
         person = self.person_factory(s)
         self.world = World(person, place_beside(person.pose, x), seed=s,
-                           robot_params=self.robot_params, sensor=self.sensor)
+                           robot_params=self.robot_params, sensor=self.sensor,
+                           odometry_scale=self.odometry[0], odometry_noise=self.odometry[1])
         est = self.make_estimator()
-        est.reset(beta=self.world.true_beta())
-        self._social = SocialPositioningBehaviour(self.controller)
-        self.loop = BehaviourLoop(self.world, [EmergencyStop(), self._social], self.controller,
-                                  self.sensor, est, self.robot_params.tick)
+        speed = float(getattr(person, "speed", 0.0))
+        v_h = None
+        if speed > 0:  # a walk under way: the robot walks with the person, both at pace
+            self.world.robot.set_speed(speed)
+            v_h = np.array([speed, 0.0])  # facing their way: along the robot's heading
+        est.reset(beta=self.world.true_beta(), v_h=v_h)
+        self._social = SocialPositioningBehaviour(
+            self.controller, bounds=self.bounds() if self.walls else None,
+            servo_gain=self.servo_gain)
+        # the stop brakes as hard as this robot can and allows for its lag
+        rp = self.robot_params
+        stop = EmergencyStop(decel=rp.accel, lag_s=rp.lag_ticks * rp.tick)
+        self.loop = BehaviourLoop(self.world, [stop, self._social], self.controller,
+                                  self.sensor, est, rp.tick)
         self._last = np.asarray(x, dtype=np.float64).copy()
+        self._ref = None
 
     @property
     def true_p(self) -> FloatArray:
@@ -228,7 +313,12 @@ class PioneerSocialPositioning(SocialPositioning):
         if self._last is None or not np.array_equal(xv, self._last):
             self.place(xv)
         assert self.loop is not None and self._social is not None and self.world is not None
-        self._social.mu = yv
+        anchor = xv
+        if self.servo_gain is not None and self.hold_place and self._ref is not None:
+            # the place the robot was told to be, kept within one step's K of where it is
+            anchor = xv + np.clip(self._ref - xv, -self.control_limit, self.control_limit)
+        self._social.hold(anchor, yv)
+        self._ref = None if self._social.goal is None else self._social.goal.copy()
         self.true_p_start = self.world.true_p()
         for _ in range(self.ticks_per_step):
             self.loop.cycle()

@@ -135,6 +135,18 @@ class PioneerRobot:
         self._pending: deque[tuple[float, float]] = deque(
             [(0.0, 0.0)] * self.params.lag_ticks)
 
+    def set_speed(self, v: float) -> None:
+        """Start moving at ``v`` (mm/s), straight: the wheels and the commands in the lag.
+
+        Parameters
+        ----------
+        v
+            The speed (mm/s), within the limits.
+        """
+        v, _ = self.clip_command(v, 0.0)
+        self.v, self.omega = v, 0.0
+        self._pending = deque([(v, 0.0)] * self.params.lag_ticks)
+
     def clip_command(self, v: float, omega: float) -> tuple[float, float]:
         """A command brought within the speed limits.
 

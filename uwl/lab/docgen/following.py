@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +36,58 @@ def _s(d: dict[str, Any] | None, unit: str = "", digits: int = 0) -> str:
             f"n = {d['n']}")
 
 
+LEARNER_NAMES = {"ideal": "ideal plant", "robot-thesis-limits": "robot, thesis's limits",
+                 "robot-fast": "robot, fast"}
+TAUGHT_NAMES = {"robot-fast-taught": "fast", "robot-fast-forward-taught": "fast, forwards only",
+                "robot-fast-reacting-taught": "fast, reacting person",
+                "robot-thesis-limits-taught": "thesis's limits",
+                "robot-thesis-limits-reacting-taught": "thesis's limits, reacting person",
+                "robot-fast-vi11-taught": "fast, VI-11 (before)"}
+ALL_NAMES = {**LEARNER_NAMES, **{k: f"taught: {v}" for k, v in TAUGHT_NAMES.items()}}
+LEARNERS = tuple(LEARNER_NAMES)
+TAUGHT = tuple(TAUGHT_NAMES)
+Row = tuple[str, Callable[[dict[str, Any]], str]]
+
+
+def _ratio(a: dict[str, Any], key: str) -> str:
+    value = a.get(key)
+    return "1" if key not in a and "collisions" not in a else (
+        "-" if value is None else f"{value:.2f}")
+
+
+def _robot(f: Callable[[dict[str, Any]], str]) -> Callable[[dict[str, Any]], str]:
+    return lambda a: f(a) if "collisions" in a else "-"
+
+
+ROBOT_ROWS: list[Row] = [
+    ("late walks' mean distance to the taught place (mm)",
+     _robot(lambda a: _s(a["late_distance_error_mm"]))),
+    ("late walks' bearing error (rad)", _robot(lambda a: _s(a["late_bearing_error_rad"], "", 2))),
+    ("smallest distance between bodies (mm)", _robot(lambda a: _s(a["min_distance_mm"]))),
+    ("collisions, all seeds", _robot(lambda a: str(a["collisions"]))),
+    ("share of time not moving, late walks", _robot(lambda a: _s(a["still_share"], "", 2))),
+    ("path irregularity (rad/m), late walks",
+     _robot(lambda a: _s(a["path_irregularity_rad_m"], "", 2))),
+    ("jerk (mm/s³), late walks", _robot(lambda a: _s(a["jerk_mm_s3"]))),
+    ("estimate's error, median step (mm)",
+     _robot(lambda a: _s(a["estimate_error_mm"]["median"]))),
+    ("estimate's error, 95th percentile (mm)",
+     _robot(lambda a: _s(a["estimate_error_mm"]["p95"]))),
+    ("share of steps with the person within the tether's reach",
+     _robot(lambda a: _s(a["estimate_error_mm"]["in_range_share"], "", 2))),
+    ("estimate's error within reach, median step (mm)",
+     _robot(lambda a: _s(a["estimate_error_mm"]["in_range_median"]))),
+    ("estimate's error within reach, 95th percentile (mm)",
+     _robot(lambda a: _s(a["estimate_error_mm"]["in_range_p95"]))),
+]
+
+
+def _rows(arms: dict[str, dict[str, Any]], rows: list[Row]) -> list[str]:
+    """One table row per measure, one cell per arm."""
+    return [f"| {name} | " + " | ".join(f(a) for a in arms.values()) + " |"
+            for name, f in rows]
+
+
 def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any],
            figures: str) -> str:
     """The page's Markdown.
@@ -53,8 +106,7 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
     """
     n = len(follow["seeds"])
     b = follow["budget"]
-    fast, slow, ideal = follow["robot-fast"], follow["robot-thesis-limits"], follow["ideal"]
-    z = fast["late_zones"]
+    ideal = follow["ideal"]
     lines = [
         "# Social positioning on the Pioneer: following a person",
         "",
@@ -107,84 +159,136 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "## Learning online behind a walking person (new)",
         "",
         f"{b['walks']} walks of {b['steps']} steps (1 s each) behind a person who walks a "
-        f"corridor at 0.8-1.4 m/s with turns and stops; the person wants the robot behind on "
-        f"the left for {b['switch']} walks, then behind on the right. A simulated person "
-        "clicks on the robot's true moves as in `ch6-clicks`. Success: the top reward step "
-        f"held, on the true position, for the walk's last {b['hold']} steps. Competence: "
-        "the walks until the first of three successes in a row, counted from the side's "
-        "first walk. The same learner seeds, preferences, starts and clicking person ran "
-        "on the ideal plant.",
+        "corridor at 0.8-1.4 m/s with turns, stops and a new walk each time; the person wants "
+        f"the robot behind on the left for {b['switch']} walks, then behind on the right. "
+        "The clicks are `ch6-clicks`' simulated person (8.4% of steps, 10% wrong, "
+        "progress of 25 mm along the straight route to the wanted place, silent on a robot "
+        "that stands), judging the robot's true moves. The same learner seeds, preferences, "
+        "starts and clicking person ran on the ideal plant, `p[k+1] = p[k] + y[k]` in the "
+        "person's frame. Success: the top reward step held, on the true position, for the "
+        f"walk's last {b['hold']} steps (the ideal plant's rule); the top share: the share "
+        f"of those {b['hold']} steps at the top step. Competence: the walks until the first "
+        "of three successes in a row, counted from the side's first walk. Late walks: the "
+        f"last {b['switch'] // 2} of each side.",
         "",
-        "| | ideal plant | robot, thesis's limits | robot, fast, feed-forward |",
-        "|---|---|---|---|",
-        f"| success rate per seed | {_s(ideal['success_rate'], '', 2)} | "
-        f"{_s(slow['success_rate'], '', 2)} | {_s(fast['success_rate'], '', 2)} |",
-        f"| success, ratio to the ideal plant | 1 | {slow['success_ratio_to_ideal']} | "
-        f"{fast['success_ratio_to_ideal']} |",
-        f"| regret (sum of 1 - r over all steps) | {_s(ideal['regret'])} | "
-        f"{_s(slow['regret'])} | {_s(fast['regret'])} |",
-        f"| regret, ratio to the ideal plant | 1 | {slow['regret_ratio_to_ideal']} | "
-        f"{fast['regret_ratio_to_ideal']} |",
-        f"| walks to competence, left | {_s(ideal['walks_to_competence_left'])} | "
-        f"{_s(slow['walks_to_competence_left'])} | {_s(fast['walks_to_competence_left'])} |",
-        f"| walks to competence, right | {_s(ideal['walks_to_competence_right'])} | "
-        f"{_s(slow['walks_to_competence_right'])} | "
-        f"{_s(fast['walks_to_competence_right'])} |",
-        f"| first walk's mean distance to the taught place (mm) | - | "
-        f"{_s(slow['first_walk_distance_error_mm'])} | "
-        f"{_s(fast['first_walk_distance_error_mm'])} |",
-        f"| late walks' mean distance to the taught place (mm) | - | "
-        f"{_s(slow['late_distance_error_mm'])} | {_s(fast['late_distance_error_mm'])} |",
-        f"| late walks' bearing error (rad) | - | {_s(slow['late_bearing_error_rad'], '', 2)} "
-        f"| {_s(fast['late_bearing_error_rad'], '', 2)} |",
-        f"| smallest distance between bodies (mm) | - | {_s(slow['min_distance_mm'])} | "
-        f"{_s(fast['min_distance_mm'])} |",
-        f"| collisions, all seeds | - | {slow['collisions']} | {fast['collisions']} |",
-        f"| share of time not moving, late walks | - | {_s(slow['still_share'], '', 2)} | "
-        f"{_s(fast['still_share'], '', 2)} |",
-        f"| path irregularity (rad/m), late walks | - | "
-        f"{_s(slow['path_irregularity_rad_m'], '', 2)} | "
-        f"{_s(fast['path_irregularity_rad_m'], '', 2)} |",
-        f"| jerk (mm/s³), late walks | - | {_s(slow['jerk_mm_s3'])} | "
-        f"{_s(fast['jerk_mm_s3'])} |",
-        f"| estimate's error, median step (mm) | - | {_s(slow['estimate_error_mm']['median'])} "
-        f"| {_s(fast['estimate_error_mm']['median'])} |",
-        f"| estimate's error, 95th percentile (mm) | - | "
-        f"{_s(slow['estimate_error_mm']['p95'])} | {_s(fast['estimate_error_mm']['p95'])} |",
-        f"| share of steps with the person within the tether's reach | - | "
-        f"{_s(slow['estimate_error_mm']['in_range_share'], '', 2)} | "
-        f"{_s(fast['estimate_error_mm']['in_range_share'], '', 2)} |",
-        f"| estimate's error within reach, median step (mm) | - | "
-        f"{_s(slow['estimate_error_mm']['in_range_median'])} | "
-        f"{_s(fast['estimate_error_mm']['in_range_median'])} |",
-        f"| estimate's error within reach, 95th percentile (mm) | - | "
-        f"{_s(slow['estimate_error_mm']['in_range_p95'])} | "
-        f"{_s(fast['estimate_error_mm']['in_range_p95'])} |",
+        "Every robot arm drives with the following law (the person's estimated velocity, "
+        "their turn, and the asked change of `p`, tracked by a unicycle), the region's wall, "
+        "the servo that holds each step's place `p + y`, a walk already under way (robot "
+        "and person at the person's pace) and odometry errors of 2% scale and 1% noise; see "
+        "`docs/choices.md`. The thesis's robot is limited to 500 mm/s and π/4 rad/s; the "
+        "fast one (1500 mm/s, π/2 rad/s, 600 mm/s²) is our assumption.",
         "",
-        f"Zones of the fast robot in the late walks (the last {b['switch'] // 2} of each "
-        f"side), on the true distance between the bodies: intimate (< 0.45 m) "
-        f"{z['intimate']:.1%}, personal (0.45-1.2 m) {z['personal']:.1%}, social "
-        f"(1.2-3.6 m) {z['social']:.1%}, public {z['public']:.1%}.",
+        "### The learner",
         "",
-        "The thesis's limits, 500 mm/s and π/4 rad/s, cannot keep up with a person walking at "
-        "0.8-1.4 m/s; the fast robot (1500 mm/s, π/2 rad/s, 600 mm/s²) is our assumption, "
-        "not the thesis's. "
-        + (f"Both lose the person in most walks: in the late walks the fast robot spends "
-           f"{z['public']:.0%} of its time, and the slow one "
-           f"{slow['late_zones']['public']:.0%}, in the public zone, beyond 3.6 m, where the "
-           "tether (3 m of wire) no longer reaches and the estimate is lost. A walk starts "
-           "with the robot at rest and the person setting off, the feed-forward waits for "
-           "three windows of motion before it trusts the person's heading, and the learner "
-           "starts from zero output; which of these lets the gap grow past the tether's "
-           "reach is not yet measured."
-           if z["public"] > 0.5 else
-           f"The fast robot spends {z['public']:.0%} of the late walks' time in the public "
-           "zone, beyond 3.6 m."),
+        "| | " + " | ".join(LEARNER_NAMES[a] for a in LEARNERS) + " |",
+        "|---|" + "---|" * len(LEARNERS),
+    ]
+    arms = {a: follow[a] for a in LEARNERS if a in follow}
+    lines += _rows(arms, [
+        ("success rate per seed", lambda a: _s(a["success_rate"], "", 2)),
+        ("success, ratio to the ideal plant", lambda a: _ratio(a, "success_ratio_to_ideal")),
+        ("top share, all walks", lambda a: _s(a.get("top_share"), "", 2)),
+        ("top share, late walks", lambda a: _s(a.get("late_walks_top_share"), "", 2)),
+        ("top share of late walks, ratio to the ideal plant",
+         lambda a: _ratio(a, "late_walks_top_share_ratio_to_ideal")),
+        ("regret (sum of 1 - r over all steps)", lambda a: _s(a["regret"])),
+        ("regret, ratio to the ideal plant", lambda a: _ratio(a, "regret_ratio_to_ideal")),
+        ("walks to competence, left", lambda a: _s(a["walks_to_competence_left"])),
+        ("walks to competence, right", lambda a: _s(a["walks_to_competence_right"])),
+        ("first walk's mean distance to the taught place (mm)",
+         _robot(lambda a: _s(a["first_walk_distance_error_mm"]))),
+        *ROBOT_ROWS])
+    taught = {a: follow[a] for a in TAUGHT if a in follow}
+    fast, slow = follow["robot-fast"], follow["robot-thesis-limits"]
+    lines += [
         "",
-        "Collisions count the times the bodies touch. The walker does not react to the "
-        "robot (no social-force model yet), and the emergency stop can only stop the robot: "
-        "a person who stops dead in front of a robot closing at walking pace, or walks into "
-        "it, still meets it.",
+        "Zones in the late walks (on the true distance between the bodies: intimate "
+        "< 0.45 m, personal 0.45-1.2 m, social 1.2-3.6 m, public beyond):",
+        "",
+        "| | intimate | personal | social | public |",
+        "|---|---|---|---|---|",
+    ]
+    for a, v in {**arms, **taught}.items():
+        if "late_zones" in v:
+            zz = v["late_zones"]
+            lines.append(f"| {ALL_NAMES[a]} | {zz['intimate']:.1%} | {zz['personal']:.1%} | "
+                         f"{zz['social']:.1%} | {zz['public']:.1%} |")
+    lines += [
+        "",
+        "### The taught displacement in place of the learner",
+        "",
+        "What each robot makes of a perfect behaviour: `y = clip(p* - p̂, ±K)` from the "
+        "estimate, nothing learnt, on the same walks. The last column is the method these "
+        "protocols used before: VI-11 with feed-forward, without the wall, the servo or a "
+        "walk under way.",
+        "",
+        "| | " + " | ".join(TAUGHT_NAMES[a] for a in TAUGHT) + " |",
+        "|---|" + "---|" * len(TAUGHT),
+    ]
+    lines += _rows(taught, [
+        ("success rate per seed", lambda a: _s(a["success_rate"], "", 2)),
+        ("top share, all walks", lambda a: _s(a.get("top_share"), "", 2)),
+        *ROBOT_ROWS])
+    ft, ff = follow.get("robot-fast-taught"), follow.get("robot-fast-forward-taught")
+    old = follow.get("robot-fast-vi11-taught")
+    lines += ["", "### What it shows", ""]
+    if ft and old:
+        lines.append(
+            f"- **The realisation.** With the taught displacement the fast robot is at the "
+            f"top step for {ft['top_share']['median']:.0%} of the walks' last steps "
+            f"(median over seeds) and has the person within the tether's reach for "
+            f"{ft['estimate_error_mm']['in_range_share']['median']:.0%} of the steps; "
+            f"with the method used before (VI-11, feed-forward) "
+            f"{old['top_share']['median']:.0%} and "
+            f"{old['estimate_error_mm']['in_range_share']['median']:.0%}. Even so the "
+            f"strict success, {b['hold']} steps on end at the top, is "
+            f"{ft['success_rate']['median']:.2f}: the walker's corners (90° at π/2 rad/s), "
+            "stops and set-offs move the taught place faster than the robot's 600 mm/s² "
+            "and π/2 rad/s can follow, and the estimate's ±150 mm is as wide as the top "
+            "step.")
+    lines.append(
+        f"- **The learner.** On the ideal plant it holds the top step for "
+        f"{ideal['late_walks_top_share']['median']:.0%} of the late walks' last steps; on "
+        f"the fast robot {fast['late_walks_top_share']['median']:.0%} and within the "
+        f"thesis's limits {slow['late_walks_top_share']['median']:.0%}. Online learning "
+        "behind a walking person is not reached: see `docs/choices.md` for what was "
+        "measured and what the learner would need.")
+    if ft and ff:
+        lines.append(
+            f"- **Backward driving.** With the taught displacement: top share "
+            f"{ft['top_share']['median']:.2f} with backward driving, "
+            f"{ff['top_share']['median']:.2f} forwards only; collisions {ft['collisions']} "
+            f"and {ff['collisions']}; path irregularity "
+            f"{_s(ft['path_irregularity_rad_m'], '', 2)} and "
+            f"{_s(ff['path_irregularity_rad_m'], '', 2)} rad/m; smallest distance between "
+            f"the bodies {_s(ft['min_distance_mm'])} and {_s(ff['min_distance_mm'])} mm.")
+    fr = follow.get("robot-fast-reacting-taught")
+    if ft and fr:
+        lines.append(
+            f"- **A person who reacts.** Behind the reacting person (repulsion, and waiting "
+            f"for a robot more than 1.5 m away) the fast robot's taught displacement holds "
+            f"the top step for {fr['top_share']['median']:.0%} of the last steps (against "
+            f"{ft['top_share']['median']:.0%}), collisions {fr['collisions']} (against "
+            f"{ft['collisions']}), the person within reach "
+            f"{fr['estimate_error_mm']['in_range_share']['median']:.0%} of the steps.")
+    st, rt = follow.get("robot-thesis-limits-taught"), follow.get(
+        "robot-thesis-limits-reacting-taught")
+    if st and rt:
+        lines.append(
+            f"- **The thesis's limits.** 500 mm/s cannot keep up with a walker at "
+            f"0.8-1.4 m/s: with the taught displacement the person is within the tether's "
+            f"reach for {st['estimate_error_mm']['in_range_share']['median']:.0%} of the "
+            f"steps, and in the public zone {st['late_zones']['public']:.0%} of the late "
+            f"walks' time. A person who waits for the robot (the social force) keeps it "
+            f"within reach for {rt['estimate_error_mm']['in_range_share']['median']:.0%} "
+            f"of the steps, public zone {rt['late_zones']['public']:.0%}, top share "
+            f"{rt['top_share']['median']:.2f}.")
+    lines += [
+        "",
+        "Collisions count the times the bodies touch. The emergency stop can only stop the "
+        "robot: a person who stops in front of a robot closing at walking pace, or walks "
+        "into it, still meets it; the reacting person steps aside (the social force's "
+        "repulsion), the other does not.",
         "",
         f"![success per walk]({figures}/follow-success.png)",
         "",

@@ -15,40 +15,55 @@ Pioneer (Ch. 7, App. IV-VI), and past the thesis: learning online behind a walki
     (7-1).
 ``follow-walking`` (new)
     The person walks a corridor (0.8-1.4 m/s, turns, stops); the robot learns from its
-    first step, judged by a simulated person who clicks on the robot's true moves as in
-    ``ch6-clicks`` (8.4% of steps, 10% wrong). The wanted place is behind on the left,
-    ``(-700, 700)`` mm, for 20 walks, then behind on the right, ``(-700, -700)``, for 20
-    more. The same learner seeds, preferences, starts and person run on the ideal plant,
-    so that the cost of the robot is a ratio. Two robots: one with the thesis's limits
-    (500 mm/s, π/4 rad/s), which cannot keep up with a walker, and one fast enough to
-    (1500 mm/s, π/2 rad/s, 600 mm/s²: our assumption, not the thesis's), with the
-    feed-forward of the person's motion; both drive backwards when the target is behind.
+    first step, judged by ``ch6-clicks``' simulated person (8.4% of steps, 10% wrong,
+    progress along the straight route to the wanted place), who sees the robot's true
+    moves. The wanted place is behind on the left, ``(-700, 700)`` mm, for 20 walks, then
+    behind on the right, ``(-700, -700)``, for 20 more. The same learner seeds,
+    preferences, starts and person run on the ideal plant, so that the cost of the robot
+    is a ratio. The robot arms (:data:`LEARNER_ARMS`, :data:`TAUGHT_ARMS`) drive with the
+    following law (:mod:`plants.pioneer.controller`), the region's wall, the servo that
+    holds each step's place ``p + y``, a walk under way and odometry errors; the robot at
+    the thesis's limits (500 mm/s, π/4 rad/s), which cannot keep up with a walker, and
+    one fast enough to (1500 mm/s, π/2 rad/s, 600 mm/s²: our assumption); backwards
+    allowed or not; behind a person who reacts to the robot or not; and with the taught
+    displacement in place of the learner, which measures what each robot realises of a
+    perfect behaviour.
 
 Success on the robot is judged on the true positions: the top reward step held for the
-walk's last 20 steps. The measures of :mod:`plants.pioneer.metrics` are per walk.
+walk's last 20 steps (the ideal plant's rule); the top share is the share of those steps
+at the top. The measures of :mod:`plants.pioneer.metrics` are per walk.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from plants.pioneer.controller import ControllerParams
 from plants.pioneer.estimation import WindowEstimator, robot_step, rotation
 from plants.pioneer.metrics import measure
 from plants.pioneer.people import StandingPerson
-from plants.pioneer.plant import PioneerSocialPositioning, standing, walking
+from plants.pioneer.plant import (
+    PioneerSocialPositioning,
+    reacting_on,
+    standing,
+    walking,
+    walking_on,
+)
 from plants.pioneer.robot import Pose, RobotParams
 from plants.pioneer.simulation import World
 from plants.pioneer.teacher import SeesTheRobot
 from plants.preference import Peak, Preference
 from plants.social import SocialPositioning
+from uwl.checks import FloatArray
+from uwl.controller import Controller
 from uwl.lab.reproduce import ReproduceOptions
-from uwl.lab.reproduce.clicks import COMMENT_RATE, WRONG_CLICKS
+from uwl.lab.reproduce.clicks import Route, SimulatedPerson
 from uwl.lab.reproduce.common import (
     LabBudget,
     rate,
@@ -59,7 +74,6 @@ from uwl.lab.reproduce.common import (
     write_json,
 )
 from uwl.learner import Learner
-from uwl.people import make_person, reward_progress
 from uwl.teacher import RewardTeacher, Teacher
 from uwl.walk import WalkProtocol, draw_starts, held_top, run_walk, run_walks
 
@@ -75,7 +89,18 @@ FAST_ROBOT = RobotParams(v_max=1500.0, omega_max=math.pi / 2, accel=600.0,
 """A robot fast enough to walk with a person (our assumption, not the thesis's limits)."""
 FAST_CONTROL = ControllerParams(feed_forward=True, v_max=1500.0, omega_max=math.pi / 2,
                                 c_omega=0.5, c_omega_back=1.0)
-"""Its controller: the thesis's law with twice the turn gains, and feed-forward."""
+"""Its controller under VI-11: the thesis's law with twice the turn gains, and
+feed-forward (the ``robot-fast-vi11`` arm)."""
+FAST_TRACKING = ControllerParams(tracking=True, v_max=1500.0, omega_max=math.pi / 2)
+"""The fast robot's following law (:mod:`plants.pioneer.controller`)."""
+THESIS_TRACKING = ControllerParams(tracking=True)
+"""The following law within the thesis's limits."""
+SERVO_GAIN = 1.0
+"""The following arms' servo gain (1/s): each step's ``p + y`` is a place to reach (a
+gain of 2 or 3 made the taught displacement's error worse on seeds 100-103: the loop's
+lags)."""
+ODOMETRY = (0.02, 0.01)
+"""``follow-walking``'s odometry: 2% scale errors, 1% tick noise (an assumption)."""
 
 
 @dataclass(frozen=True)
@@ -228,30 +253,140 @@ REPLAYS = tuple(f"{s}-{mode}" for s in PRE_LEARNT_STARTS_MM for mode in ("forwar
 
 
 # -- follow-walking ----------------------------------------------------------------------------
-ARMS = ("ideal", "robot-thesis-limits", "robot-fast")
-"""The plants ``follow-walking`` runs on."""
+LEARNER_ARMS = ("ideal", "robot-thesis-limits", "robot-fast")
+"""The arms that learn: the ideal plant; the robot at the thesis's limits and a fast one,
+both with the following law, the region's wall and the place-holding servo, driving
+backwards when allowed. (The fast one forwards only and both behind a reacting person
+learnt as little as these on seeds 0 and 1; they run as taught arms, which cost a fifth.)"""
+TAUGHT_ARMS = ("robot-fast-taught", "robot-fast-forward-taught", "robot-fast-reacting-taught",
+               "robot-thesis-limits-taught", "robot-thesis-limits-reacting-taught",
+               "robot-fast-vi11-taught")
+"""The arms whose displacement is the taught one, ``y = clip(p* - p̂, ±K)``, in place of the
+learner (nothing learnt): what each robot realises of a perfect behaviour. The last drives
+with VI-11 and feed-forward, without the wall, the servo or a walk under way: the method
+these protocols used before the following law."""
+ARMS = LEARNER_ARMS + TAUGHT_ARMS
+"""Every arm of ``follow-walking``."""
+ROBOT_ARMS = ARMS[1:]
+
+
+class TaughtDisplacement:
+    """The taught displacement as a controller: ``y = clip(p* - x, ±K)``, ``p*`` the peak of
+    the plant's current preference; it learns nothing.
+
+    Parameters
+    ----------
+    plant
+        The plant whose preference names ``p*``.
+    """
+
+    def __init__(self, plant: SocialPositioning):
+        self.plant = plant
+
+    def act(self, x: ArrayLike) -> FloatArray:
+        """The displacement to the taught place, at most ``K`` per axis.
+
+        Parameters
+        ----------
+        x
+            The (estimated) position (mm).
+
+        Returns
+        -------
+        FloatArray
+            ``clip(p* - x, -K, K)``.
+        """
+        goal = np.asarray(self.plant.preference.peaks[0].center, dtype=np.float64)
+        limit = self.plant.control_limit
+        return np.clip(goal - np.asarray(x, dtype=np.float64), -limit, limit)
+
+    def observe(self, x: ArrayLike, y: ArrayLike, x_next: ArrayLike, dR: float) -> object:
+        """Nothing is learnt.
+
+        Parameters
+        ----------
+        x, y, x_next, dR
+            The step (unused).
+
+        Returns
+        -------
+        None
+            Nothing is measured.
+        """
+        return None
+
+
+class SideTeacher(Teacher):
+    """``ch6-clicks``' simulated person, wanting the place the plant's preference peaks at
+    (behind on the left, then behind on the right): one person per side, so that the
+    clicks change with the side.
+
+    Parameters
+    ----------
+    plant
+        The plant whose ``preference`` names the side.
+    seed
+        Seeds each side's person.
+    """
+
+    def __init__(self, plant: SocialPositioning, seed: int):
+        self.plant = plant
+        self.persons = {pref.name: SimulatedPerson(Route(pref.name, pref.peaks[0].center),
+                                                   seed=seed + i)
+                        for i, pref in enumerate((LEFT, RIGHT))}
+
+    def _current(self) -> SimulatedPerson:
+        return self.persons[self.plant.preference.name]
+
+    def begin_walk(self) -> None:
+        """A new walk: the current side's person forgets the last one."""
+        self._current().begin_walk()
+
+    def feedback(self, x: FloatArray, x_next: FloatArray) -> float:
+        """The current side's click on the move, 0 where none is given.
+
+        Parameters
+        ----------
+        x, x_next
+            The positions before and after the move (mm).
+
+        Returns
+        -------
+        float
+            +1, -1 or 0.
+        """
+        return self._current().feedback(x, x_next)
 
 
 def _person(plant: SocialPositioning, seed: int) -> Teacher:
-    clicks = make_person("mistaken", reward_progress(plant.reward), comment_rate=COMMENT_RATE,
-                         wrong=WRONG_CLICKS, seed=seed)
+    clicks = SideTeacher(plant, seed)
     return SeesTheRobot(clicks, plant) if isinstance(plant, PioneerSocialPositioning) else clicks
 
 
 def _plant(arm: str, seed: int) -> SocialPositioning:
     if arm == "ideal":
         return SocialPositioning(LEFT)
-    if arm == "robot-fast":
-        return PioneerSocialPositioning(LEFT, person=walking, seed=seed, robot=FAST_ROBOT,
-                                        controller=FAST_CONTROL, trace=True)
-    return PioneerSocialPositioning(LEFT, person=walking, seed=seed,
-                                    controller=ControllerParams(feed_forward=True), trace=True)
+    name = arm.removesuffix("-taught")
+    robot = FAST_ROBOT if "fast" in name else RobotParams()
+    control = FAST_TRACKING if "fast" in name else THESIS_TRACKING
+    if "forward" in name:
+        control = replace(control, backward=False)
+    react = name.endswith("reacting")
+    if name == "robot-fast-vi11":  # the method before the following law
+        return PioneerSocialPositioning(LEFT, person=walking, seed=seed, robot=robot,
+                                        controller=FAST_CONTROL, trace=True,
+                                        odometry=ODOMETRY)
+    return PioneerSocialPositioning(LEFT, person=reacting_on if react else walking_on,
+                                    seed=seed, robot=robot, controller=control, trace=True,
+                                    walls=True, odometry=ODOMETRY, servo_gain=SERVO_GAIN,
+                                    hold_place=True)
 
 
 def follow_arm(arm: str, seed: int, budget: Budget, folder: Path) -> dict[str, Any]:
     """One arm of one seed of ``follow-walking``: per-walk success, regret and measures."""
     plant = _plant(arm, seed)
-    learner = Learner(plant, seed=seed)
+    learner: Controller = (TaughtDisplacement(plant) if arm.endswith("-taught")
+                           else Learner(plant, seed=seed))
     teacher = _person(plant, seed)
     starts = draw_starts(plant, budget.walks, budget.slope_starts, seed)
     walks: list[dict[str, Any]] = []
@@ -279,8 +414,10 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path) -> dict[str, A
 
         run_walk(learner, plant, teacher, start, budget.steps, index=i, hold=budget.hold,
                  on_step=on_step)
+        late = np.asarray(true_r[-budget.hold:])
         row: dict[str, Any] = {
             "walk": i, "success": held_top(true_r, 1.0, budget.hold),
+            "late_top_share": round(float(np.mean(late >= 1.0)), 4),
             "steps_to_top": next((k + 1 for k, r in enumerate(true_r) if r >= 1.0), None),
             "regret": round(float(np.sum(1.0 - np.asarray(true_r))), 3)}
         if robot is not None and robot.trace is not None:
@@ -293,8 +430,8 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path) -> dict[str, A
                         "collisions": m.collisions, "still_share": round(m.still_share, 4),
                         "path_irregularity_rad_m": round(m.path_irregularity_rad_m, 4),
                         "jerk_mm_s3": round(m.jerk_mm_s3, 1)})
-            if i == 1:
-                np.savez_compressed(folder / f"walk1-{arm}.npz", robot=np.array(t.robot),
+            if i in (1, budget.switch):
+                np.savez_compressed(folder / f"walk{i}-{arm}.npz", robot=np.array(t.robot),
                                     person=np.array(t.person), p_true=np.array(t.p_true),
                                     p_hat=np.array(t.p_hat), target=np.array(t.target))
         walks.append(row)
@@ -310,12 +447,29 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path) -> dict[str, A
             if est_error else None}
 
 
+FOLLOW_FORMAT = 2
+"""Bumped when an arm's computation changes, so that its stored results are redone."""
+
+
 def follow_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
     """One seed of ``follow-walking``: every arm."""
+    import json
+
     folder = seed_dir(out, seed)
     folder.mkdir(parents=True, exist_ok=True)
-    result = {arm: follow_arm(arm, seed, budget, folder) for arm in ARMS}
-    write_json(folder / "results.json", result)
+    path = folder / "results.json"
+    old: dict[str, Any] = json.loads(path.read_text()) if path.exists() else {}
+    key = {"walks": budget.walks, "steps": budget.steps, "switch": budget.switch,
+           "hold": budget.hold, "format": FOLLOW_FORMAT}
+    if old.get("key", key) != key:  # a file from before keys holds this format's arms
+        old = {}
+    result: dict[str, Any] = {"key": key}
+    for arm in ARMS:  # an arm already run with this budget and format is kept
+        kept = old.get(arm)
+        if kept is None or len(kept.get("walks", ())) != budget.walks:
+            kept = follow_arm(arm, seed, budget, folder)
+        result[arm] = kept
+        write_json(path, result)
     return result
 
 
@@ -339,8 +493,14 @@ def run_follow(options: ReproduceOptions) -> dict[str, Any]:
         rows = [s[arm]["walks"] for s in per_seed]
         success = [float(np.mean([w["success"] for w in r])) for r in rows]
         regret = [float(np.sum([w["regret"] for w in r])) for r in rows]
+        late_walks = [[w for w in r if budget.switch - half < w["walk"] <= budget.switch
+                       or w["walk"] > budget.walks - half] for r in rows]
         a: dict[str, Any] = {
             "success_rate": spread(success), "regret": spread(regret),
+            "top_share": spread([float(np.mean([w["late_top_share"] for w in r]))
+                                 for r in rows]),
+            "late_walks_top_share": spread([float(np.mean([w["late_top_share"] for w in r]))
+                                            for r in late_walks]),
             "walks_to_competence_left": spread([_competence(r, 1, budget.switch) for r in rows]),
             "walks_to_competence_right": spread([_competence(r, budget.switch + 1,
                                                              budget.walks) for r in rows]),
@@ -364,17 +524,20 @@ def run_follow(options: ReproduceOptions) -> dict[str, Any]:
                                       for k in ("median", "p95", "in_range_share",
                                                 "in_range_median", "in_range_p95")}
         summary[arm] = a
-    ideal_s = summary["ideal"]["success_rate"]["median"]
-    ideal_r = summary["ideal"]["regret"]["median"]
+    ideal = summary["ideal"]
     for arm in ARMS[1:]:
-        s, r = summary[arm]["success_rate"]["median"], summary[arm]["regret"]["median"]
-        summary[arm]["success_ratio_to_ideal"] = (round(s / ideal_s, 4) if ideal_s else None)
-        summary[arm]["regret_ratio_to_ideal"] = (round(r / ideal_r, 4) if ideal_r else None)
+        for key in ("success_rate", "regret", "top_share", "late_walks_top_share"):
+            mine, base = summary[arm][key]["median"], ideal[key]["median"]
+            summary[arm][f"{key}_ratio_to_ideal"] = (round(mine / base, 4) if base else None)
+        # the older names the page has always read
+        summary[arm]["success_ratio_to_ideal"] = summary[arm]["success_rate_ratio_to_ideal"]
+        summary[arm]["regret_ratio_to_ideal"] = summary[arm]["regret_ratio_to_ideal"]
     if options.figures:
         from uwl.lab.reproduce.robot_figures import follow_figures
         rep = representative(options.seed_list, [float(np.mean(
-            [w["success"] for w in s["robot-fast"]["walks"]])) for s in per_seed])
-        follow_figures(options.out, rep, per_seed, options.seed_list, budget.switch)
+            [w["late_top_share"] for w in s["robot-fast"]["walks"]])) for s in per_seed])
+        follow_figures(options.out, rep, per_seed, options.seed_list, budget.switch,
+                       LEARNER_ARMS, TAUGHT_ARMS)
     return summary
 
 

@@ -72,22 +72,34 @@ def replay_figures(out: Path, seed: int) -> list[Path]:
 
 
 def follow_figures(out: Path, seed: int, per_seed: list[dict[str, Any]], seeds: list[int],
-                   switch: int) -> list[Path]:
-    """Success per walk for every arm, the estimator's error and a top view of walk 1."""
+                   switch: int, learners: tuple[str, ...] = (),
+                   taught: tuple[str, ...] = ()) -> list[Path]:
+    """The share of each walk's last steps at the top step, per arm (learning arms solid,
+    taught ones dotted), the estimator's error over walk 1 and a top view of walk
+    ``switch`` (the last before the person changes side)."""
     paths = []
-    arms = list(per_seed[0])
-    fig = new_figure(7.0, 3.8)
-    ax = fig.add_subplot()
-    for arm, style in zip(arms, ("-", "--", ":"), strict=False):
-        flags = np.array([[w["success"] for w in s[arm]["walks"]] for s in per_seed], float)
-        ax.plot(np.arange(1, flags.shape[1] + 1), flags.mean(axis=0), style, marker=".",
-                label=arm)
-    ax.axvline(switch + 0.5, color="gray", ls=":", label="person changes side")
-    ax.set_xlabel("walk")
-    ax.set_ylabel(f"share of {len(seeds)} seeds that succeed")
-    ax.set_ylim(-0.02, 1.02)
-    ax.legend(fontsize=7)
-    ax.set_title("Learning online behind a walking person")
+    groups = [("learning online", [a for a in learners if a in per_seed[0]]),
+              ("the taught displacement, nothing learnt", [a for a in taught
+                                                           if a in per_seed[0]])]
+    groups = [g for g in groups if g[1]] or [("arms", [a for a in per_seed[0]
+                                                      if a != "key"])]
+    fig = new_figure(10.0, 4.2)
+    colours = plt_colours()
+    for k, (title, arms) in enumerate(groups):
+        ax = fig.add_subplot(1, len(groups), k + 1)
+        for j, arm in enumerate(arms):
+            share = np.array([[w["late_top_share"] for w in s[arm]["walks"]]
+                              for s in per_seed], float)
+            ax.plot(np.arange(1, share.shape[1] + 1), share.mean(axis=0), marker=".",
+                    ms=3, color=colours[j % len(colours)], lw=1.0, label=arm)
+        ax.axvline(switch + 0.5, color="gray", ls="--", lw=0.8, label="person changes side")
+        ax.set_xlabel("walk")
+        if k == 0:
+            ax.set_ylabel(f"share of the last steps at the top step\n"
+                          f"(mean of {len(seeds)} seeds)")
+        ax.set_ylim(-0.02, 1.02)
+        ax.legend(fontsize=6, loc="upper right")
+        ax.set_title(f"Behind a walking person: {title}", fontsize=8)
     paths.append(save_figure(fig, out / "follow-success.png"))
 
     d = np.load(seed_dir(out, seed) / "walk1-robot-fast.npz")
@@ -108,8 +120,16 @@ def follow_figures(out: Path, seed: int, per_seed: list[dict[str, Any]], seeds: 
     ax.set_title(f"The estimate's error over walk 1 behind a walking person (seed {seed})")
     ax.legend(fontsize=7)
     paths.append(save_figure(fig, out / "follow-estimate-error.png"))
-    paths += _top_view(out, seed, d)
+    late = seed_dir(out, seed) / f"walk{switch}-robot-fast.npz"
+    paths += _top_view(out, seed, np.load(late) if late.exists() else d,
+                       switch if late.exists() else 1)
     return paths
+
+
+def plt_colours() -> list[str]:
+    """Matplotlib's ten default colours, for arms that need more than the cycle's order."""
+    return [f"tab:{c}" for c in ("blue", "orange", "green", "red", "purple", "brown", "pink",
+                                 "gray", "olive", "cyan")]
 
 
 def _global(person: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -117,7 +137,7 @@ def _global(person: np.ndarray, p: np.ndarray) -> np.ndarray:
     return g
 
 
-def _top_view(out: Path, seed: int, d: Any) -> list[Path]:
+def _top_view(out: Path, seed: int, d: Any, walk: int = 1) -> list[Path]:
     robot, person, p_hat = d["robot"], d["person"], d["p_hat"]
     goal = np.array([-700.0, 700.0])
     est = np.array([_global(person[i], p_hat[i]) for i in range(len(p_hat))])
@@ -131,7 +151,7 @@ def _top_view(out: Path, seed: int, d: Any) -> list[Path]:
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
-    ax.set_title(f"Top view of walk 1 (seed {seed})")
+    ax.set_title(f"Top view of walk {walk}, the fast robot learning (seed {seed})")
     ax.legend(fontsize=7)
     paths = [save_figure(fig, out / "follow-top-view.png")]
 
@@ -154,7 +174,7 @@ def _top_view(out: Path, seed: int, d: Any) -> list[Path]:
         man.center, bot.center = tuple(c), tuple(robot[i, :2])
         hat.set_data([est[i, 0]], [est[i, 1]])
         aim.set_data([taught[i, 0]], [taught[i, 1]])
-        ax.set_title(f"walk 1, t = {i / 10:.1f} s")
+        ax.set_title(f"walk {walk}, t = {i / 10:.1f} s")
         return man, bot, hat, aim
 
     anim = FuncAnimation(fig, draw, frames=frames, blit=False)
