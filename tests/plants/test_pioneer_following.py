@@ -238,3 +238,24 @@ def test_the_plant_brakes_as_its_robot_and_keeps_to_the_region() -> None:
     social = plant.loop.behaviours[1]
     assert isinstance(social, SocialPositioningBehaviour) and social.bounds is not None
     assert social.servo_gain == 1.0
+
+
+def test_holding_the_place_starts_from_the_last_goal() -> None:
+    from plants.pioneer.plant import standing
+
+    def goals(hold: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        plant = PioneerSocialPositioning("one-peak", person=standing, seed=0, walls=True,
+                                         controller=FAST, servo_gain=1.0, hold_place=hold)
+        x1, _ = plant.step(np.array([-700.0, 700.0]), np.array([300.0, 0.0]))
+        assert plant.loop is not None
+        social = plant.loop.behaviours[1]
+        assert isinstance(social, SocialPositioningBehaviour)
+        plant.step(x1, np.array([0.0, 100.0]))
+        assert social.goal is not None
+        return x1, social.goal, np.array([-400.0, 700.0])
+
+    x1, goal, first = goals(hold=True)
+    # the anchor is the first step's goal, (-400, 700), kept within K = 500 of x1
+    assert goal == pytest.approx(x1 + np.clip(first - x1, -500, 500) + [0.0, 100.0])
+    x1, goal, _ = goals(hold=False)
+    assert goal == pytest.approx(x1 + [0.0, 100.0])  # from the estimate

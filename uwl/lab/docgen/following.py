@@ -40,7 +40,6 @@ LEARNER_NAMES = {"ideal": "ideal plant", "robot-thesis-limits": "robot, thesis's
                  "robot-fast": "robot, fast"}
 TAUGHT_NAMES = {"robot-fast-taught": "fast", "robot-fast-forward-taught": "fast, forwards only",
                 "robot-fast-reacting-taught": "fast, reacting person",
-                "robot-thesis-limits-taught": "thesis's limits",
                 "robot-thesis-limits-reacting-taught": "thesis's limits, reacting person",
                 "robot-fast-vi11-taught": "fast, VI-11 (before)"}
 ALL_NAMES = {**LEARNER_NAMES, **{k: f"taught: {v}" for k, v in TAUGHT_NAMES.items()}}
@@ -240,12 +239,12 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
             f"{ft['estimate_error_mm']['in_range_share']['median']:.0%} of the steps; "
             f"with the method used before (VI-11, feed-forward) "
             f"{old['top_share']['median']:.0%} and "
-            f"{old['estimate_error_mm']['in_range_share']['median']:.0%}. Even so the "
+            f"{old['estimate_error_mm']['in_range_share']['median']:.0%}. The "
             f"strict success, {b['hold']} steps on end at the top, is "
             f"{ft['success_rate']['median']:.2f}: the walker's corners (90° at π/2 rad/s), "
             "stops and set-offs move the taught place faster than the robot's 600 mm/s² "
-            "and π/2 rad/s can follow, and the estimate's ±150 mm is as wide as the top "
-            "step.")
+            "and π/2 rad/s follow, and the estimate's ±150 mm is as wide as the top step "
+            "(`docs/choices.md`).")
     lines.append(
         f"- **The learner.** On the ideal plant it holds the top step for "
         f"{ideal['late_walks_top_share']['median']:.0%} of the late walks' last steps; on "
@@ -271,17 +270,17 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
             f"{ft['top_share']['median']:.0%}), collisions {fr['collisions']} (against "
             f"{ft['collisions']}), the person within reach "
             f"{fr['estimate_error_mm']['in_range_share']['median']:.0%} of the steps.")
-    st, rt = follow.get("robot-thesis-limits-taught"), follow.get(
-        "robot-thesis-limits-reacting-taught")
-    if st and rt:
+    rt = follow.get("robot-thesis-limits-reacting-taught")
+    if rt:
         lines.append(
             f"- **The thesis's limits.** 500 mm/s cannot keep up with a walker at "
-            f"0.8-1.4 m/s: with the taught displacement the person is within the tether's "
-            f"reach for {st['estimate_error_mm']['in_range_share']['median']:.0%} of the "
-            f"steps, and in the public zone {st['late_zones']['public']:.0%} of the late "
-            f"walks' time. A person who waits for the robot (the social force) keeps it "
-            f"within reach for {rt['estimate_error_mm']['in_range_share']['median']:.0%} "
-            f"of the steps, public zone {rt['late_zones']['public']:.0%}, top share "
+            f"0.8-1.4 m/s: learning, the person is within the tether's reach for "
+            f"{slow['estimate_error_mm']['in_range_share']['median']:.0%} of the steps and "
+            f"the robot is in the public zone {slow['late_zones']['public']:.0%} of the late "
+            f"walks' time. Behind a person who waits for the robot (the social force), the "
+            f"taught displacement keeps the person within reach for "
+            f"{rt['estimate_error_mm']['in_range_share']['median']:.0%} of the steps, public "
+            f"zone {rt['late_zones']['public']:.0%}, top share "
             f"{rt['top_share']['median']:.2f}.")
     lines += [
         "",

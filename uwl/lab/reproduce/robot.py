@@ -259,10 +259,12 @@ both with the following law, the region's wall and the place-holding servo, driv
 backwards when allowed. (The fast one forwards only and both behind a reacting person
 learnt as little as these on seeds 0 and 1; they run as taught arms, which cost a fifth.)"""
 TAUGHT_ARMS = ("robot-fast-taught", "robot-fast-forward-taught", "robot-fast-reacting-taught",
-               "robot-thesis-limits-taught", "robot-thesis-limits-reacting-taught",
-               "robot-fast-vi11-taught")
+               "robot-thesis-limits-reacting-taught", "robot-fast-vi11-taught")
 """The arms whose displacement is the taught one, ``y = clip(p* - p̂, ±K)``, in place of the
-learner (nothing learnt): what each robot realises of a perfect behaviour. The last drives
+learner (nothing learnt): what each robot realises of a perfect behaviour. Their servo
+starts each step from the estimate (no ``hold_place``): the taught displacement is a whole
+correction each step, and holding the last step's place as well counts the lag twice (on
+seeds 0-7 it halved the fast robot's top share, 0.07 against VI-11's 0.13). The last drives
 with VI-11 and feed-forward, without the wall, the servo or a walk under way: the method
 these protocols used before the following law."""
 ARMS = LEARNER_ARMS + TAUGHT_ARMS
@@ -379,7 +381,7 @@ def _plant(arm: str, seed: int) -> SocialPositioning:
     return PioneerSocialPositioning(LEFT, person=reacting_on if react else walking_on,
                                     seed=seed, robot=robot, controller=control, trace=True,
                                     walls=True, odometry=ODOMETRY, servo_gain=SERVO_GAIN,
-                                    hold_place=True)
+                                    hold_place=not arm.endswith("-taught"))
 
 
 def follow_arm(arm: str, seed: int, budget: Budget, folder: Path) -> dict[str, Any]:
