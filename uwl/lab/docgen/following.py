@@ -295,7 +295,7 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "",
         f"![top view]({figures}/follow-top-view.png)",
         "",
-        f"An animation of walk 1: [follow-top-view.gif]({figures}/follow-top-view.gif).",
+        f"An animation of the same walk: [follow-top-view.gif]({figures}/follow-top-view.gif).",
         "",
     ]
     return "\n".join(lines)
