@@ -256,6 +256,6 @@ def test_holding_the_place_starts_from_the_last_goal() -> None:
 
     x1, goal, first = goals(hold=True)
     # the anchor is the first step's goal, (-400, 700), kept within K = 500 of x1
-    assert goal == pytest.approx(x1 + np.clip(first - x1, -500, 500) + [0.0, 100.0])
+    assert goal == pytest.approx(x1 + np.clip(first - x1, -500, 500) + np.array([0.0, 100.0]))
     x1, goal, _ = goals(hold=False)
-    assert goal == pytest.approx(x1 + [0.0, 100.0])  # from the estimate
+    assert goal == pytest.approx(x1 + np.array([0.0, 100.0]))  # from the estimate
