@@ -216,6 +216,7 @@ def learner_state(learner: Checkpointed, teacher: Teacher | None = None) -> Stat
         "probe_lost": prober.lost,
         "probe_fails": [[*cell, n] for cell, n in prober.fails.items()],
         "probe_walled": None if prober.walled is None else list(prober.walled),
+        "probe_origin": None if prober.origin is None else list(prober.origin),
         "walk_level": learner.level,
         "walk_best": learner.best,
         "walk_last": None if learner.walk_end is None else learner.walk_end.tolist(),
@@ -397,12 +398,12 @@ def check_content(meta: dict[str, Any], arrays: dict[str, np.ndarray],
     _whole("seed", meta.get("seed"))
     _whole("quiet", meta.get("quiet"))
     _whole("probe_turn", meta.get("probe_turn"))
-    walled = meta.get("probe_walled")
-    if walled is not None and (not isinstance(walled, list) or len(walled) != n):
-        raise UwlInputError(f"probe_walled is {walled!r}, expected null or a block of {n} "
-                            "indices")
-    for v in walled or []:
-        _whole("a probe_walled index", v)
+    for key in ("probe_walled", "probe_origin"):
+        block = meta.get(key)
+        if block is not None and (not isinstance(block, list) or len(block) != n):
+            raise UwlInputError(f"{key} is {block!r}, expected null or {n} indices")
+        for v in block or []:
+            _whole(f"a {key} index", v)
     for key in ("walk_level", "walk_best"):
         v = meta.get(key, 0.0)
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
@@ -547,6 +548,8 @@ def _restore(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: Plant,
     learner.walk_end = None if last is None else np.array(last, dtype=np.float64)
     walled = meta.get("probe_walled")  # a checkpoint from before wall probes holds none
     prober.walled = None if walled is None else tuple(int(v) for v in walled)
+    origin = meta.get("probe_origin")
+    prober.origin = None if origin is None else tuple(int(v) for v in origin)
     prober.fails = {tuple(int(v) for v in row[:-1]): int(row[-1])
                     for row in meta["probe_fails"]}
     prober.rng.bit_generator.state = meta["rng"]

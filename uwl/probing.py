@@ -62,6 +62,8 @@ class Prober:
         """The probe an excursion holds (``probe_steps > 1``), ``None`` outside one."""
         self.remaining = 0
         """The steps the excursion's probe is held for after the current one."""
+        self.origin: Cell | None = None
+        """The cell an excursion under way started from: its round is that block's."""
         self.walled: Cell | None = None
         """The block where a wall stopped the last move (:meth:`blocked`), else ``None``."""
         self.fails: dict[Cell, int] = {}
@@ -138,13 +140,14 @@ class Prober:
             # that the reward is flat, and an excursion would leave what was taught
             if self.config.probe_steps > 1 and self.lost and not self.config.binary_feedback:
                 self.held, self.remaining = move.copy(), self.excursion(cell) - 1
+                self.origin = cell
             return move
         return y
 
     def cancel(self) -> None:
         """End a probe or excursion under way (a new walk, or a move without probes)."""
         self.probing = None
-        self.held, self.remaining = None, 0
+        self.held, self.remaining, self.origin = None, 0, None
 
     def shrink(self, cell: Cell) -> float:
         """The share of ``exploration`` that a probe in ``cell`` moves.
@@ -214,6 +217,8 @@ class Prober:
                 self.remaining -= 1
                 return
             self.held, self.remaining = None, 0
+            if self.origin is not None:  # the round is the block's it started from
+                cell, self.origin = self.origin, None
         self.quiet = 0
         if d > 0:  # the probe found a better state: probe soon again here
             self.fails.pop(self.block(cell), None)

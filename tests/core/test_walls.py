@@ -217,3 +217,22 @@ def test_no_excursion_when_taught_by_clicks() -> None:
     p.feedback(0.0)
     assert p.move((1, 1), np.zeros(2)).tolist() == [100.0, 0.0]
     assert p.held is None  # a one-step probe: silence is not a flat reward
+
+
+def test_an_excursions_round_is_counted_on_the_block_it_started_from() -> None:
+    cfg = LearnerConfig(exploration=0.2, exploration_after=1, probe_steps=2, probe="axes")
+    p = Prober(cfg, np.array([500.0]), np.random.default_rng(0))  # one axis: rounds of 2
+    p.feedback(0.0)
+    for _ in range(2):  # two excursions from cell (0,), each ending in cell (20,)
+        p.move((0,), np.zeros(1))
+        p.feedback(0.0)
+        p.move((20,), np.zeros(1))
+        p.feedback(0.0)
+        p.quiet = 1
+    assert p.fails == {(0,): 1}
+    p.quiet = 2  # the block's wait is now 2
+    assert p.move((0,), np.zeros(1)).tolist() == [100.0]
+    p.feedback(0.0)
+    p.move((20,), np.zeros(1))
+    p.feedback(0.1)  # found better at its end: the block it started from probes soon again
+    assert p.fails == {} and p.origin is None
