@@ -88,8 +88,10 @@ def page(summary: dict[str, Any]) -> str:
         "(`docs/choices.md`), TAMER's and COACH's (a feature grid of 30 centres per axis, "
         "actions of 0.2 K) on seeds 100 to 104.",
         "",
-        "Produced by `uwl reproduce teachers --seeds 20 --out RUN` and "
-        "`python -m uwl.lab.docgen.teachers RUN docs/teachers.md`.",
+        f"Produced by `uwl reproduce teachers --seeds {len(seeds)} --out RUN` and "
+        "`python -m uwl.lab.docgen.teachers RUN docs/teachers.md`"
+        + (f" ({len(seeds)} seeds for compute: the issue's 20 take about 2 hours on 2 cores)."
+           if len(seeds) < 20 else "."),
         "",
         "## Success over walks 2-40",
         "",
