@@ -150,6 +150,11 @@ class LearnerConfig:
     networks' tanh outputs are never asked for their asymptote, where they no longer
     learn, so that a field learnt fast in one place can still be turned in another.
     1 keeps targets whole, as the thesis does. Not in the thesis."""
+    slope_floor: float = 0.0
+    """The least output slope ``1 - out²`` the incremental epoch's output delta (5-4)
+    uses: a tanh output driven to its asymptote has no gradient left and never learns
+    again, whatever its targets; a floor keeps it learning. 0 is the thesis's delta.
+    Not in the thesis."""
     hold_best: bool = False
     """A move that loses reward from the best reward its walk has reached (above where the
     walk began) gives the state it left, by rule 8-7's comparison, the control that keeps
@@ -222,6 +227,8 @@ class LearnerConfig:
             raise UwlInputError(f"probe_steps must be >= 1, got {self.probe_steps}")
         if not 0 < self.probe_shrink <= 1:
             raise UwlInputError(f"probe_shrink must be in (0, 1], got {self.probe_shrink}")
+        if not (0.0 <= self.slope_floor < 1.0):
+            raise UwlInputError(f"slope_floor must be in [0, 1), got {self.slope_floor}")
         if not (0.0 < self.target_limit <= 1.0):
             raise UwlInputError(f"target_limit must be in (0, 1], got {self.target_limit}")
         if self.probe_block < 1:
@@ -320,7 +327,7 @@ class LearnerConfig:
         """
         return cls(system=system, hindsight=400, probe_steps=8, probe_block=6,
                    quiet_per_walk=True, wall_probe=True, excursion_growth=True,
-                   hold_best=True, target_limit=0.8)
+                   hold_best=True, target_limit=0.8, slope_floor=0.05)
 
     @classmethod
     def for_people(cls, credit_weights: tuple[float, ...] = (1.0,), system: System = "AR"

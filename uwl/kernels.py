@@ -90,7 +90,7 @@ def weighted_error(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArra
 def pattern_epoch(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray,
                   us: FloatArray, ts: FloatArray, ws: FloatArray, rate: FloatArray,
                   inv: float, normalised: bool, momentum: float, v1: FloatArray,
-                  u1: FloatArray, v2: FloatArray, u2: FloatArray) -> None:
+                  u1: FloatArray, v2: FloatArray, u2: FloatArray, floor: float = 0.0) -> None:
     """One incremental epoch: a gradient step after every pattern (5-3, 5-4), in place.
 
     Pattern ``i`` descends ``ws_i / 2 (ts_i - out_i)^2`` with axis ``j``'s rate ``rate_j``.
@@ -110,7 +110,9 @@ def pattern_epoch(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray
         for j in range(m):
             _hidden(w1, c1, u, inv, j, hidden)
             out = _output(w2, c2, hidden, j)
-            slope = 1.0 - out * out
+            # the output's slope, at least ``floor``: a tanh driven to its asymptote
+            # otherwise has no gradient left and never learns again
+            slope = max(1.0 - out * out, floor)
             d2 = (ts[k, j] - out) * slope * ws[k]          # output delta (5-4)
             hh = 1.0
             qq = 0.0

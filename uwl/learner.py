@@ -79,6 +79,7 @@ class Learner:
         self.networks = AxisNetworks(plant.n, plant.m, cfg.hidden, cfg.activation_alpha,
                                      cfg.init_scale, self.generator, cfg.output_init_scale)
         self.networks.momentum = cfg.momentum
+        self.networks.slope_floor = cfg.slope_floor
         pattern = cfg.epoch == "pattern"
         norm = cfg.normalised_step
         self.adaptive = AdaptiveThread(cfg.adaptive_limit, cfg.adaptive_beta, pattern, norm)
