@@ -312,8 +312,12 @@ class LearnerConfig:
         """uwl's default with hindsight, excursions from a flat area, probe waits shared
         by blocks of 6 x 6 cells and quiet spells counted per walk (``docs/choices.md``):
         on one peak and on random single-peak preferences it learns faster and on more
-        seeds than the default, but on the corridor's lower half and with clicks the
-        thesis's protocols lose claims the default keeps, so it is not the default.
+        seeds than the default, but one claim of the thesis's protocols that the default
+        keeps (System R corrupts the upper peak) is lost with it, so it is not the
+        default. It also grows excursions where they find nothing, probes afresh at a
+        wall, holds the walk's best reward, keeps targets within 0.8 K and the output's
+        slope at least 0.05 (``wall_probe``, ``excursion_growth``, ``hold_best``,
+        ``target_limit``, ``slope_floor``).
 
         Parameters
         ----------
