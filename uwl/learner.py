@@ -281,7 +281,9 @@ class Learner:
                 updates.append(mem.binary_penalty(k, x_next, undo))
             mem.remember(move)
             return updates
-        hold = self._hold_target(x, d) if self._hold else None
+        # the walk goes on where the last move ended; else its level is not known yet
+        goes_on = self._hold and self.walk_end is not None and np.array_equal(self.walk_end, x)
+        hold = self._hold_target(x, d) if goes_on else None
         hindsight = None
         if self._hindsight_on:
             move = Move(k, x, y, x_next)
@@ -299,7 +301,7 @@ class Learner:
             if up is not None:
                 updates.append(up)
         if self._hold:
-            self._climb(x, x_next, d)
+            self._climb(x_next, d, goes_on)
         if hindsight is not None:
             for c, xj, target, gain in hindsight:
                 up = mem.hindsight(k, xj, target, gain, cell=c)
@@ -312,13 +314,11 @@ class Learner:
         """``h(x, 0)`` where a move from the walk's best reward lost some, else ``None``."""
         if d >= 0 or self.best <= 0 or self.level < self.best - 1e-12:
             return None
-        if self.walk_end is None or not np.array_equal(self.walk_end, x):
-            return None  # the first move of a new walk: its level is not known yet
         target = as_vector("h(x, dx)", self.plant.h(x, np.zeros_like(x)), self._m)
         return np.clip(target, -self._limit, self._limit)
 
-    def _climb(self, x: FloatArray, x_next: FloatArray, d: float) -> None:
-        if self.walk_end is None or not np.array_equal(self.walk_end, x):
+    def _climb(self, x_next: FloatArray, d: float, goes_on: bool) -> None:
+        if not goes_on:
             self.level = self.best = 0.0  # a new walk, even one begin_walk was not told of
         self.level += d
         self.best = max(self.best, self.level)
