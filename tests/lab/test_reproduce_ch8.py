@@ -180,6 +180,8 @@ def test_a_uwl_record_read_back_is_what_the_protocol_finds_in_its_cache(tmp_path
     text = render(found, {})
     assert "**Read back**" in text and "*uwl A-R, advantage rule + dither, Lyapunov reward*" \
         in text
+    # summarised again, the record read back keeps the curve it was stored with
+    assert compact(found)["configs"]["AR-adv"]["runs"]["0"]["curve"] == [[0, 50], [1, 100]]
     # another budget: nothing is read back
     assert reuse_records(path, tmp_path / "other", ["AR-adv"], quick=False) == []
 

@@ -7,9 +7,10 @@ from pathlib import Path
 
 import pytest
 
+from uwl import UwlInputError
 from uwl.lab.docgen.set_points import main, write_report
 from uwl.lab.reproduce import ReproduceOptions, reproduce
-from uwl.lab.reproduce.tracking import advantage_config, cached_summary
+from uwl.lab.reproduce.tracking import advantage_config, cached_summary, reuse_records
 from uwl.lab.reproduce.tracking import main as measure
 
 
@@ -33,6 +34,20 @@ def test_quick_protocol_writes_its_summary_and_page(tmp_path: Path) -> None:
     assert json.loads((tmp_path / "s.json").read_text())["quick"] is True
     cached = cached_summary(ReproduceOptions(seeds=1, out=out, quick=True))
     assert cached["results"] == json.loads(json.dumps(results))  # the cache alone
+    # read back into another cache, the records are what the protocol finds there
+    again = tmp_path / "again"
+    written = reuse_records(out / "summary.json", again, ["uwl-advantage", "lqr"])
+    assert sorted(p.name for p in written) == sorted(
+        f"{p}-{m}.json" for p in ("mass-spring-damper", "dc-motor", "pendulum-upright")
+        for m in ("uwl-advantage", "lqr"))
+    back = cached_summary(ReproduceOptions(seeds=1, out=again, quick=True))["results"]
+    row = back["dc-motor/lqr"]["runs"]["0"]
+    assert row.pop("reused_from") == str(out / "summary.json")
+    assert row == json.loads(json.dumps(results["dc-motor/lqr"]["runs"]["0"]))
+    assert "dc-motor/uwl-default" not in back
+    assert reuse_records(out / "summary.json", again, ["lqr"]) == []  # already there
+    with pytest.raises(UwlInputError, match="methods"):
+        reuse_records(out / "summary.json", again, ["ppo"])
 
 
 

@@ -81,7 +81,8 @@ def _read_back(summary: dict[str, Any]) -> str:
             "plant, starts, episode rules, reward and budget: uwl's runs are seeded end to "
             "end, and this code gives those records again where rerun), read back with "
             "`--reuse`/`--reuse-sac` rather than rerun; their curves in the figure are drawn "
-            "from the 40 points stored per run. Run with this code: "
+            "from the 40 points stored per run, where the earlier run stored them. Run with "
+            "this code: "
             + ("; ".join(rerun) if rerun else "none") + ".")
 
 
@@ -108,11 +109,15 @@ def _sac_rerun(summary: dict[str, Any]) -> list[str]:
                      f" (the earlier record: {old['falls_before']} falls, "
                      f"{old['steps_before']:,} steps before its full episode)")
         parts.append(part)
-    text = (f"SAC rerun with this code on the same starts, budget "
-            f"{next(iter(progress.values()))['budget']:,} steps, on as many seeds as two "
-            f"shared cores allowed, as far as it had got by its last finished episode when "
-            f"this page was written (a run this slow was stopped there): "
-            + "; ".join(parts) + ".")
+    budget = next(iter(progress.values()))["budget"]
+    if all(p["balanced"] for p in progress.values()):
+        text = (f"SAC was rerun with this code on the same starts, budget {budget:,} steps, "
+                f"to its first full episode on every seed: " + "; ".join(parts) + ".")
+    else:
+        text = (f"SAC rerun with this code on the same starts, budget {budget:,} steps, on "
+                f"as many seeds as two shared cores allowed, as far as it had got by its "
+                f"last finished episode when this page was written (a run this slow was "
+                f"stopped there): " + "; ".join(parts) + ".")
     adv = summary["configs"].get("AR-adv")
     before = adv.get("steps_before", {}).get("median") if adv else None
     open_runs = [p["steps"] for p in progress.values() if not p["balanced"]]
@@ -161,13 +166,18 @@ def plot_curves(summary: dict[str, Any], path: Path, window: int = 25) -> Path:
     for k, name in enumerate(names):
         ax = fig.add_subplot(rows, cols, k + 1)
         colour = COLOURS.get(name, "k")
+        drawn = 0
         for rec in configs[name]["runs"].values():
             lengths = _lengths(rec)
             if lengths.size == 0:
                 continue
+            drawn += 1
             ends = np.cumsum(lengths)
             ax.plot(ends, lengths, color=colour, lw=0.4, alpha=0.35)
             ax.plot(ends, _rolling_median(lengths, window), color=colour, lw=1.2)
+        if not drawn:
+            ax.text(0.5, 0.5, "read back without its curve", transform=ax.transAxes,
+                    ha="center", va="center", fontsize=7, color="0.4")
         ax.axhline(full, color="k", ls="--", lw=0.8)
         ax.axvline(summary["uwl_budget"], color="k", ls=":", lw=0.8)
         ax.set_yscale("log")
@@ -698,8 +708,11 @@ def compact(summary: dict[str, Any], bins: int = 40) -> dict[str, Any]:
     for c in out["configs"].values():
         for rec in c["runs"].values():
             lengths = rec.pop("episode_steps", [])
+            if not lengths:  # a record read back keeps the curve it was stored with
+                rec["curve"] = rec.get("curve", [])
+                continue
             idx = np.unique(np.linspace(0, max(len(lengths) - 1, 0), bins).astype(int))
-            rec["curve"] = [[int(i), int(lengths[i])] for i in idx] if lengths else []
+            rec["curve"] = [[int(i), int(lengths[i])] for i in idx]
     return out
 
 

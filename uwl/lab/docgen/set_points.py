@@ -194,14 +194,24 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
     add("- **SAC**: stable-baselines3 defaults, rewarded by the reward's level each step, on "
         "the same starts, for compute on some seeds only: "
         + ("; ".join(sac) if sac else "none in this run")
-        + f". For compute too, it runs {sac_walks} walks "
-        f"({sac_walks * summary['steps']:,} steps), "
-        + ("the first of uwl's starts, not all of them: a SAC seed that does not get "
-           "there may have needed more than that budget. "
-           if sac_walks < summary["walks"] else "")
+        + (f". For compute too, it runs {sac_walks} walks "
+           f"({sac_walks * summary['steps']:,} steps), the first of uwl's starts, not all "
+           f"of them: a SAC seed that does not get there may have needed more than that "
+           f"budget. " if sac_walks < summary["walks"] else
+           f". It runs uwl's budget, {sac_walks} walks ({sac_walks * summary['steps']:,} "
+           f"steps) from the same starts. ")
         + "It stops at competence, so its walks after it are not run and its success "
         "rates count the walks it ran.")
     add(f"- Memory: {RESOLUTION} cells per state axis.")
+    reused = sorted({f"{PLANTS[v['plant']].split(' (')[0]}, {LABELS[v['method']]}"
+                     for v in results.values() for r in v["runs"].values()
+                     if r.get("reused_from")})
+    if reused:
+        add("- **Read back**: the records of " + "; ".join(reused) + " are those of the "
+            "earlier run of this protocol (same code, plants, starts and budget; every "
+            "method is seeded end to end, and a rerun gives the same record), read into the "
+            "cache with `python -m uwl.lab.reproduce.tracking --reuse docs/set-points.json "
+            "--out runs/set-points` rather than rerun; the others were run with this code.")
     add("")
     add("Regenerate with `uwl reproduce set-points --seeds 10 --out runs/set-points`, then "
         "`python -m uwl.lab.docgen.set_points --out runs/set-points --seeds 10 "

@@ -54,10 +54,9 @@ pendulum); the others are held out."""
 METHODS = ("uwl-advantage", "uwl-default", "lqr", "sac")
 SAC_SEEDS = 3
 """SAC runs on the first seeds only (compute: several times uwl's per step)."""
-SAC_WALKS = 20
-"""SAC's walks per run, the first this many of the learner's starts: half uwl's budget
-(4,000 steps), still more than uwl's slowest competent seed needed (compute: SAC costs
-about 0.04 s a step on one core)."""
+SAC_WALKS = WALKS
+"""SAC's walks per run: uwl's budget, walk for walk on the learner's starts (a run stops at
+competence)."""
 QUICK_WALKS = 3
 QUICK_STEPS = 30
 
@@ -193,7 +192,7 @@ def _sac_installed() -> bool:
 
 
 def _walks(method: str, walks: int, quick: bool) -> int:
-    """The walks ``method`` runs: SAC's fewer (:data:`SAC_WALKS`) but in a quick run."""
+    """The walks ``method`` runs: SAC's :data:`SAC_WALKS`, but in a quick run."""
     return min(walks, SAC_WALKS) if method == "sac" and not quick else walks
 
 
@@ -302,6 +301,65 @@ def cached_summary(options: ReproduceOptions) -> dict[str, Any]:
     return summarise(per_seed, options.quick)
 
 
+def reuse_records(summary_json: Path, out: Path, methods: list[str]) -> list[Path]:
+    """Write the per-seed records of ``methods`` from an earlier run's summary into the cache.
+
+    Every method is seeded end to end, so a rerun with the same code and budget gives the
+    same record; each is marked ``reused_from``. A record already in the cache is left as
+    it is, and so is a summary of another budget.
+
+    Parameters
+    ----------
+    summary_json
+        The summary an earlier run wrote (``docs/set-points.json``).
+    out
+        The cache folder.
+    methods
+        Names of :data:`METHODS`.
+
+    Returns
+    -------
+    list of Path
+        The cache files written.
+
+    Raises
+    ------
+    UwlInputError
+        If a method is not one of :data:`METHODS`.
+    """
+    import json
+
+    from uwl.checkpoint import atomic_write_bytes
+
+    unknown = [m for m in methods if m not in METHODS]
+    if unknown:
+        raise UwlInputError(f"expected methods among {METHODS}, got {unknown}")
+    data = json.loads(Path(summary_json).read_text())
+    quick = bool(data.get("quick"))
+    if (data.get("walks"), data.get("steps")) != ((QUICK_WALKS, QUICK_STEPS) if quick
+                                                   else (WALKS, STEPS)):
+        return []
+    written: list[Path] = []
+    for row in data.get("results", {}).values():
+        method = row["method"]
+        if method not in methods:
+            continue
+        walks = (data.get("sac_walks", data["walks"]) if method == "sac" else data["walks"])
+        if walks != _walks(method, data["walks"], quick):
+            continue
+        key = {"walks": walks, "steps": data["steps"], "quick": quick, "method": method,
+               "resolution": RESOLUTION}
+        for seed, rec in row["runs"].items():
+            path = out / f"seed-{seed}" / f"{row['plant']}-{method}.json"
+            if path.exists():
+                continue
+            path.parent.mkdir(parents=True, exist_ok=True)
+            record = {"key": key, **rec, "reused_from": str(summary_json)}
+            atomic_write_bytes(path, (json.dumps(record) + "\n").encode())
+            written.append(path)
+    return written
+
+
 def set_points(options: ReproduceOptions) -> dict[str, Any]:
     """The whole protocol over ``options``' seeds (cached per seed, plant and method)."""
     task = partial(_task, out=options.out, quick=options.quick)
@@ -333,7 +391,10 @@ def _variant(settings: list[str]) -> LearnerConfig:
 def main(argv: list[str] | None = None) -> None:
     """Measure a variant of the advantage configuration on one plant, one JSON line a seed:
     ``python -m uwl.lab.reproduce.tracking --plant pendulum-upright --first-seed 10
-    --seeds 8 --set advantage_ceiling=0.8``, the lines of ``docs/measurements/``."""
+    --seeds 8 --set advantage_ceiling=0.8``, the lines of ``docs/measurements/``; or, with
+    ``--reuse docs/set-points.json --out DIR``, fill a cache with an earlier run's records
+    (:func:`reuse_records`), so that ``uwl reproduce set-points --out DIR`` runs only
+    what is missing (SAC, say)."""
     import argparse
     import json
 
@@ -347,7 +408,16 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--resolution", type=int, default=RESOLUTION)
     parser.add_argument("--walks", type=int, default=WALKS)
     parser.add_argument("--steps", type=int, default=STEPS)
+    parser.add_argument("--reuse", type=Path, default=None,
+                        help="write the records of --methods from an earlier run's summary "
+                             "JSON into the cache --out, and stop")
+    parser.add_argument("--methods", nargs="+", default=[m for m in METHODS if m != "sac"])
+    parser.add_argument("--out", type=Path, default=Path("runs/set-points"))
     args = parser.parse_args(argv)
+    if args.reuse is not None:
+        written = reuse_records(args.reuse, args.out, args.methods)
+        print(f"{len(written)} records written under {args.out}")
+        return
     cfg = _variant(args.set)
     for seed in range(args.first_seed, args.first_seed + args.seeds):
         rec = run_set_point(args.plant, "uwl-advantage", seed, args.walks, args.steps,
