@@ -31,6 +31,7 @@ from uwl.lab.compare.runs import (
     MethodRun,
     as_walks,
     load_or_run,
+    run_method,
     run_path,
 )
 from uwl.learner import Learner
@@ -189,6 +190,32 @@ def test_compare_quick_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[
     assert (out / "learning_curve.png").stat().st_size > 1000
     assert "| oracle |" in (out / "comparison.md").read_text()
     assert "oracle" in capsys.readouterr().out
+
+
+def test_compare_runs_the_methods_asked_tamer_and_coach_among_them(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "cmp"
+    assert main(["compare", "one-peak", "--quick", "--seeds", "1", "--jobs", "1",
+                 "--out", str(out), "--methods", "uwl-AR", "tamer", "coach"]) == 0
+    data = json.loads((out / "comparison.json").read_text())
+    for method in ("uwl-AR", "tamer", "coach"):
+        assert data[method]["seeds"] == [0] and len(data[method]["regret_40"]) == 1
+    assert data["sac"]["skipped"] and data["lri"]["skipped"]  # not asked for
+    assert set(data["ratios"]) == {"tamer", "coach"}
+    text = (out / "comparison.md").read_text()
+    assert "| TAMER (Knox & Stone 2009) |" in text and "| COACH (MacGlashan" in text
+    capsys.readouterr()
+    assert main(["compare", "one-peak", "--quick", "--out", str(tmp_path / "x"),
+                 "--methods", "dqn"]) == 2
+    assert "unknown method 'dqn'" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()  # refused before any work
+
+
+def test_tamer_learns_the_one_peak_from_delta_r() -> None:
+    # TAMER told ΔR on every step is a greedy one-step learner: on one-peak it is competent
+    # within the comparison's 50 walks (47 of 50 succeed on seed 0 at the full budget)
+    run = run_method("tamer", "one-peak", 0, Budget(walks=15))
+    assert sum(w.success for w in run.walks[5:]) >= 8
 
 
 def test_comparison_doc_quick(tmp_path: Path) -> None:

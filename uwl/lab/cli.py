@@ -141,8 +141,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="the method: the thesis's as written (default) or uwl's default "
                      "learner (Chapter 5 and 6 protocols only)")
 
-    cmp = sub.add_parser("compare", help="uwl against linear reward-inaction, SAC, PPO and "
-                         "the oracle on one preference")
+    cmp = sub.add_parser("compare", help="uwl against linear reward-inaction, TAMER, COACH, "
+                         "SAC, PPO and the oracle on one preference")
     cmp.add_argument("preference", help="a built-in name or a TOML file")
     cmp.add_argument("--seeds", type=_positive, default=5, help="seeds (default 5)")
     cmp.add_argument("--first-seed", type=_seed, default=0, help="the first seed (default 0)")
@@ -152,6 +152,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="worker processes (default: the machine's cores)")
     cmp.add_argument("--quick", action="store_true",
                      help="a tiny budget that only checks the harness runs")
+    cmp.add_argument("--methods", nargs="+", default=None, metavar="METHOD",
+                     help="the methods to run (default: all of uwl-AR, lri, tamer, coach, "
+                     "sac, ppo, sac-tuned, ppo-tuned, oracle)")
 
     pas = sub.add_parser("pass", help="one corridor's day: a robot passing a sequence of "
                          "simulated people, learning from their clicks")
@@ -350,8 +353,13 @@ def _check_compare(args: argparse.Namespace) -> None:
     """Check ``uwl compare``'s arguments, its output folder among them."""
     from plants.preference import load_preference
     from plants.social import SocialPositioning
+    from uwl.lab.compare.runs import ALL_METHODS
 
     SocialPositioning(load_preference(args.preference))
+    unknown = [m for m in args.methods or [] if m not in ALL_METHODS]
+    if unknown:
+        raise UwlInputError(f"unknown method {unknown[0]!r}; expected one of "
+                            f"{', '.join(ALL_METHODS)}")
     # the harness's own default, checked here: runs/compare[-quick]/PREFERENCE
     default = Path("runs") / ("compare-quick" if args.quick else "compare") / \
         Path(args.preference).stem

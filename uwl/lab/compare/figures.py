@@ -18,7 +18,8 @@ from uwl.analysis.competence import walks_to_competence
 from uwl.lab.compare.runs import ALL_METHODS, Budget, MethodRun
 
 DPI = 100
-COLOURS = {"uwl-AR": "#1b6ca8", "lri": "#8c564b", "sac": "#d62728", "sac-tuned": "#ff9896",
+COLOURS = {"uwl-AR": "#1b6ca8", "lri": "#8c564b", "tamer": "#9467bd", "coach": "#e377c2",
+           "sac": "#d62728", "sac-tuned": "#ff9896",
            "ppo": "#2ca02c", "ppo-tuned": "#98df8a", "oracle": "#000000"}
 WINDOW = 10
 

@@ -1,4 +1,5 @@
-"""``uwl compare PREFERENCE``: uwl against linear reward-inaction, SAC, PPO and the oracle.
+"""``uwl compare PREFERENCE``: uwl against linear reward-inaction, TAMER, COACH, SAC, PPO and
+the oracle.
 
 Every method learns from scratch on the same preference, with the same start points and
 seeds (:mod:`uwl.lab.compare.runs`), and is measured the same way (:mod:`uwl.analysis.competence`):
@@ -58,6 +59,7 @@ TARGETS = {"walks_vs_lri": 50.0, "steps_vs_sb3": 10.0, "regret_vs_oracle": 2.0}
 """The comparison's targets: at least 50x fewer walks than LRI, at least 10x fewer
 environment steps than SAC and PPO, regret within 2x of the oracle's after walk 5."""
 LABELS = {"uwl-AR": "uwl (System A-R)", "lri": "linear reward-inaction (Ch. 4)",
+          "tamer": "TAMER (Knox & Stone 2009)", "coach": "COACH (MacGlashan et al. 2017)",
           "sac": "SAC, SB3 defaults", "ppo": "PPO, SB3 defaults",
           "sac-tuned": "SAC, tuned", "ppo-tuned": "PPO, tuned", "oracle": "oracle"}
 
@@ -335,7 +337,8 @@ def compare_cli(args: argparse.Namespace) -> int:
     quick = bool(args.quick)
     out = args.out or Path("runs") / ("compare-quick" if quick else "compare") / \
         Path(args.preference).stem
-    result = compare(args.preference, seeds, out, quick=quick, jobs=args.jobs or default_jobs())
+    result = compare(args.preference, seeds, out, quick=quick, jobs=args.jobs or default_jobs(),
+                     methods=getattr(args, "methods", None))
     summaries = {k: v for k, v in result.items() if k in ALL_METHODS and v.get("seeds")}
     print(table(summaries))
     for line in headline(result):

@@ -3,8 +3,10 @@
 For a preference and a seed, the start of walk ``k`` is drawn by :func:`uwl.walk.draw_starts`
 (the seed's generator; the first ``slope_starts`` walks on the reward slope, the rest
 anywhere in the allowed region), and every method's walk ``k`` starts there: uwl's learner,
-linear reward-inaction and the oracle through :func:`uwl.walk.run_walks`, SAC and PPO
-through :class:`~uwl.envs.plant_env.PlantEnv`'s ``starts``.
+linear reward-inaction, TAMER, COACH and the oracle through :func:`uwl.walk.run_walks`, SAC
+and PPO through :class:`~uwl.envs.plant_env.PlantEnv`'s ``starts``. TAMER and COACH, which
+learn from a person's signal, are told here what uwl is told, ΔR on every step (both take
+a graded signal); ``docs/teachers.md`` runs them on clicks from simulated people.
 
 Every walk has the same length and the same success rule (:func:`uwl.walk.held_top`: the
 top reward step held for the last ``hold`` steps), and its regret is
@@ -33,7 +35,7 @@ from uwl.plant import Plant
 from uwl.teacher import RewardTeacher
 from uwl.walk import WalkProtocol, WalkResult, draw_starts, run_walks
 
-METHODS = ("uwl-AR", "lri", "sac", "ppo", "oracle")
+METHODS = ("uwl-AR", "lri", "tamer", "coach", "sac", "ppo", "oracle")
 """The methods every comparison reports, by their keys in ``comparison.json``."""
 TUNED = ("sac-tuned", "ppo-tuned")
 """SB3 with the tuned set of :data:`SB3_SETTINGS`, reported beside the defaults."""
@@ -250,6 +252,14 @@ def run_method(method: str, preference: str, seed: int, budget: Budget = FULL,
 
         learner = LinearRewardInaction(plant, seed=seed)
         goal_stop = True  # Ch. 4's goal detector
+    elif method == "tamer":
+        from uwl.baselines.tamer import Tamer
+
+        learner = Tamer(plant, seed=seed)
+    elif method == "coach":
+        from uwl.baselines.coach import Coach
+
+        learner = Coach(plant, seed=seed)
     else:
         from uwl.baselines.oracle import Oracle
 
