@@ -20,6 +20,8 @@ Selection = Literal["thesis", "advantage"]
 SELECTIONS: tuple[str, ...] = ("thesis", "advantage")
 DitherWhen = Literal["always", "falling"]
 DITHER_WHEN: tuple[str, ...] = ("always", "falling")
+CreditMove = Literal["applied", "realised"]
+CREDIT_MOVES: tuple[str, ...] = ("applied", "realised")
 
 
 @dataclass(frozen=True)
@@ -78,6 +80,22 @@ class LearnerConfig:
     """How a penalising click is credited (with ``binary_feedback``, :mod:`uwl.credit`):
     ``"window"`` over ``credit_weights`` as a rewarding one, ``"heard"`` to the move it is
     heard on alone (rule 6-4 as written), ``"none"`` not at all. Not in the thesis."""
+    credit_move: CreditMove = "applied"
+    """The control a move that gained (rule 8-6) or was clicked for (rule 6-3, and the
+    moves late clicks are credited to) is stored as. ``"applied"``: the control ``y``
+    the learner applied, the thesis's rule. ``"realised"``: the control that makes the
+    move that happened, where the plant did not do what its model says ``y`` does: by
+    the plant's inverse model, ``h(x, x' - x - a)`` clipped to K, ``a`` what the plant's
+    own loop added to the move (:meth:`uwl.plant.Plant.loop_move`); where the plant made
+    the move its model ``g`` says ``y`` makes (stopped at the region's edge, plus ``a``),
+    ``y`` itself, so that on a plant that does what it is told (the ideal social
+    positioning plant) it stores exactly what ``"applied"`` stores. On a plant whose
+    loop moves the state on its own (a servo, a person who walks), a reward or a click
+    judges the move made, and ``y`` may not be what made it. Without ``h``
+    (``has_inverse = False``) there is no realised control to find: ``y`` is stored,
+    as with ``"applied"``. Rule 8-7's target, ``h(x', x - x')``, is a realised move
+    already; the advantage rule (``selection="advantage"``) weighs the control applied,
+    its dither included, either way. Not in the thesis."""
     epoch: Epoch = "pattern"
     """``"pattern"``: the thesis's incremental epoch, pattern by pattern (5.4.1).
     ``"batched"``: one step on the summed gradient of the same error with the same rate."""
@@ -218,6 +236,9 @@ class LearnerConfig:
         if not (math.isfinite(self.click_evidence) and self.click_evidence >= 0):
             raise UwlInputError(f"click_evidence must be a credit cap >= 0, got "
                                 f"{self.click_evidence}")
+        if self.credit_move not in CREDIT_MOVES:
+            raise UwlInputError(f"credit_move must be one of {', '.join(CREDIT_MOVES)}, "
+                                f"got {self.credit_move!r}")
         if self.penalty_credit not in PENALTY_CREDITS:
             raise UwlInputError(f"penalty_credit must be one of {', '.join(PENALTY_CREDITS)}, "
                                 f"got {self.penalty_credit!r}")
@@ -416,9 +437,9 @@ SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_s
                                      "hold_best", "target_limit")
 """The fields of :mod:`uwl.selection` and the later opt-in fields of probing and the
 memory, left out of :meth:`LearnerConfig.to_dict` at their defaults."""
-CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit")
-"""The fields of :mod:`uwl.credit`, left out of :meth:`LearnerConfig.to_dict` at their
-defaults."""
+CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit", "credit_move")
+"""The fields of :mod:`uwl.credit` and ``credit_move``, left out of
+:meth:`LearnerConfig.to_dict` at their defaults."""
 OMITTED_AT_DEFAULT: tuple[str, ...] = SELECTION_FIELDS + CREDIT_FIELDS
 """The fields :meth:`LearnerConfig.to_dict` leaves out while at their defaults, so that a
 configuration reads, and a cache key is, as it was before they existed."""

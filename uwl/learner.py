@@ -3,7 +3,9 @@
 Every step the caller asks ``y = learner.act(x)``, applies ``y`` to the plant, gets the
 feedback ΔR from a teacher and tells the learner ``learner.observe(x, y, x_next, dR)``. The
 learner then selects training data (8-6, 8-7, or 6-3, 6-4 for clicks), runs one adaptive
-epoch and one reactive epoch, as its :class:`~uwl.config.LearnerConfig` says.
+epoch and one reactive epoch, as its :class:`~uwl.config.LearnerConfig` says. A move is
+credited as the control applied, ``y``, or with ``credit_move="realised"`` as the control
+that makes the move the plant made (``h``, less what the plant's own loop added).
 
 What is not the thesis's method lives beside it: probes after a quiet spell in
 :mod:`uwl.probing`, the scaling of states to the networks' inputs in :mod:`uwl.scaling`,
@@ -99,6 +101,8 @@ class Learner:
         self._hindsight_on = plant.has_inverse and plant.m >= plant.n and cfg.hindsight > 0
         self._wall_probe = cfg.wall_probe and cfg.exploration > 0
         self._hold = plant.has_inverse and cfg.hold_best
+        # without h there is no realised control to find: y is credited (credit_move)
+        self._realised = plant.has_inverse and cfg.credit_move == "realised"
         self.level = 0.0
         """The walk's reward so far, ``R(x) - R(x_0)``, summed from its ΔR (``hold_best``)."""
         self.best = 0.0
@@ -226,6 +230,8 @@ class Learner:
         yv = self._check_control("control y", y)
         d = as_feedback(dR, self.config.binary_feedback)
         undo = self._undo(xv, yv, xn) if d < 0 else None
+        # asked of the plant before anything changes, as the undo is
+        credited = self._credited(xv, yv, xn)
         # asked of g before anything changes: a g that is refused leaves the learner as it was
         stopped = self._wall_probe and d == 0 and self._stopped(xv, yv, xn)
 
@@ -233,9 +239,10 @@ class Learner:
         u, cell = self._inputs_and_cell(xv)
         sel = self.selection
         if sel is not None and sel.advantage:
+            # the advantage rule weighs the control applied, dither included (uwl.selection)
             updates = sel.select(self.memory, k, yv, d, cell)
         else:
-            updates = self._select(k, xv, yv, xn, d, undo, cell)
+            updates = self._select(k, xv, credited, xn, d, undo, cell)
         if sel is not None:
             sel.feedback(d)
         self.window.append(Visit(k, xv, u, cell))
@@ -256,6 +263,24 @@ class Learner:
             return acted[1], self.memory.cell(xv) if cell is None else cell
         return self.scaling(xv), self.memory.cell(xv)
 
+    def _credited(self, x: FloatArray, y: FloatArray, x_next: FloatArray) -> FloatArray:
+        """The control the move from ``x`` to ``x_next`` is credited as (``credit_move``):
+        ``y``, or, where the plant did not make the move its model says ``y`` makes, the
+        control that makes the move it did make, less what its loop added:
+        ``h(x, x' - x - a)`` clipped to K."""
+        if not self._realised:
+            return y
+        plant = self.plant
+        added = as_vector("loop_move(x, y, x_next)", plant.loop_move(x, y, x_next), plant.n)
+        low, high = plant.bounds()
+        # the move by the model, as Plant.step makes it (8-5): on a plant that does what it
+        # is told this is x_next to the bit, so y is stored exactly as the thesis stores it
+        model = np.clip(x + as_vector("g(y, x)", plant.g(y, x), plant.n) + added, low, high)
+        if np.array_equal(model, x_next):
+            return y
+        made = as_vector("h(x, dx)", plant.h(x, x_next - x - added), self._m)
+        return np.clip(made, -self._limit, self._limit)
+
     def _undo(self, x: FloatArray, y: FloatArray, x_next: FloatArray) -> FloatArray | None:
         """The control that undoes a move (8-7): ``h``'s, else the reverse move, or none."""
         if self._use_h:
@@ -269,6 +294,7 @@ class Learner:
 
     def _select(self, k: int, x: FloatArray, y: FloatArray, x_next: FloatArray, d: float,
                 undo: FloatArray | None, cell: tuple[int, ...]) -> list[Update]:
+        # y is the control the move is credited as (_credited): the applied one by default
         mem = self.memory
         updates: list[Update] = []
         if self.config.binary_feedback:

@@ -62,7 +62,8 @@ class Move(NamedTuple):
     x: FloatArray
     """The state it started from."""
     y: FloatArray
-    """The control applied."""
+    """The control it is credited as: the control applied, or with
+    ``credit_move="realised"`` the one that made the move (:mod:`uwl.learner`)."""
     x_next: FloatArray
     """The state it went to."""
 

@@ -145,6 +145,32 @@ class Plant(ABC):
         """
         raise NotImplementedError(f"{type(self).__name__} has no inverse model h")
 
+    def loop_move(self, x: FloatArray, y: FloatArray, x_next: FloatArray) -> FloatArray:
+        """The part of the move from ``x`` to ``x_next`` that the plant's own loop made,
+        whatever ``y`` asked for: a servo taking back the last step's error, say.
+
+        The learner's ``credit_move="realised"``
+        (:attr:`uwl.config.LearnerConfig.credit_move`) takes it off the move before it
+        asks :meth:`h` which control made the rest. A plant whose every move comes from
+        ``y`` adds nothing (the default); one that adds something knows it only for the
+        steps it took itself, and adds nothing to any other move it is asked about.
+
+        Parameters
+        ----------
+        x
+            The state the move started from, shape ``(n,)``.
+        y
+            The control applied, shape ``(m,)``.
+        x_next
+            The state it went to, shape ``(n,)``.
+
+        Returns
+        -------
+        numpy.ndarray
+            The state's change the loop made on its own, shape ``(n,)``; zeros by default.
+        """
+        return np.zeros(self.n)
+
     @abstractmethod
     def reward(self, x: FloatArray) -> float:
         """The reward ``r(x)`` in [0, 1] of state ``x`` (3-1).
