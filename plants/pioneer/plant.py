@@ -198,6 +198,11 @@ class PioneerSocialPositioning(SocialPositioning):
         robot holds where it was told to be, so that what the person's motion moved it
         by is taken back over the next steps too, as on the ideal plant, where nothing
         moves the robot but ``y``.
+    hold_credit
+        With ``hold_place``, whether :meth:`loop_move` reports the way back to the held
+        place as the loop's own, so that a learner crediting the realised move
+        (``credit_move="realised"``) takes it off the move; ``False`` (the default)
+        reports nothing, and the whole move made is credited.
     odometry
         ``(scale, noise)`` of the reported speeds (:class:`~plants.pioneer.simulation.World`);
         ``(0, 0)`` reports the true speeds.
@@ -215,7 +220,8 @@ class PioneerSocialPositioning(SocialPositioning):
                  estimator: Callable[[], WindowEstimator] = WindowEstimator,
                  ticks_per_step: int = 10, trace: bool = False, walls: bool = False,
                  odometry: tuple[float, float] = (0.0, 0.0),
-                 servo_gain: float | None = None, hold_place: bool = False):
+                 servo_gain: float | None = None, hold_place: bool = False,
+                 hold_credit: bool = False):
         super().__init__(preference)
         if not isinstance(ticks_per_step, int) or ticks_per_step < 1:
             raise UwlInputError(f"ticks_per_step must be an integer >= 1, got {ticks_per_step!r}")
@@ -229,12 +235,15 @@ class PioneerSocialPositioning(SocialPositioning):
         self.odometry = (float(odometry[0]), float(odometry[1]))
         self.servo_gain = servo_gain
         self.hold_place = bool(hold_place)
+        self.hold_credit = bool(hold_credit)
         self.trace: TickTrace | None = TickTrace() if trace else None
         self.world: World | None = None
         self.loop: BehaviourLoop | None = None
         self._social: SocialPositioningBehaviour | None = None
         self._last: FloatArray | None = None
         self._ref: FloatArray | None = None  # the place the last step was to reach
+        # the last step's (x, x_next, what the servo added on its own), for loop_move
+        self._added: tuple[FloatArray, FloatArray, FloatArray] | None = None
         self.true_p_start: FloatArray = np.full(2, np.nan)
         """The robot's true position in the person's frame when the last step began (mm)."""
 
@@ -274,6 +283,7 @@ class PioneerSocialPositioning(SocialPositioning):
                                   self.sensor, est, rp.tick)
         self._last = np.asarray(x, dtype=np.float64).copy()
         self._ref = None
+        self._added = None
 
     @property
     def true_p(self) -> FloatArray:
@@ -329,7 +339,32 @@ class PioneerSocialPositioning(SocialPositioning):
         low, high = self.bounds()
         x_next = np.clip(est.p, low, high)
         self._last = x_next.copy()
+        self._added = (xv.copy(), x_next.copy(), anchor - xv)
         return x_next, bool(np.any(x_next != est.p))
+
+    def loop_move(self, x: FloatArray, y: FloatArray, x_next: FloatArray) -> FloatArray:
+        """What the servo added to the last step on its own: with ``hold_place`` and
+        ``hold_credit``, the way from the estimate ``x`` to the place the step before was
+        to reach, which the step took back whatever ``y`` asked
+        (:meth:`uwl.plant.Plant.loop_move`).
+
+        Parameters
+        ----------
+        x, y, x_next
+            The move; only the last step :meth:`step` took is known.
+
+        Returns
+        -------
+        FloatArray
+            ``anchor - x`` for the last step (zeros without ``hold_place`` or
+            ``hold_credit``), zeros for any other move.
+        """
+        added = self._added
+        if not self.hold_credit or added is None:
+            return np.zeros(2)
+        if not (np.array_equal(added[0], x) and np.array_equal(added[1], x_next)):
+            return np.zeros(2)  # not the step it took last: nothing known of it
+        return added[2].copy()
 
     def _record(self, y: FloatArray) -> None:
         assert self.trace is not None and self.world is not None and self.loop is not None

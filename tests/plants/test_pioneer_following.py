@@ -259,3 +259,27 @@ def test_holding_the_place_starts_from_the_last_goal() -> None:
     assert goal == pytest.approx(x1 + np.clip(first - x1, -500, 500) + np.array([0.0, 100.0]))
     x1, goal, _ = goals(hold=False)
     assert goal == pytest.approx(x1 + np.array([0.0, 100.0]))  # from the estimate
+
+
+def test_the_loop_move_is_what_holding_the_place_added() -> None:
+    from plants.pioneer.plant import standing
+
+    plant = PioneerSocialPositioning("one-peak", person=standing, seed=0, walls=True,
+                                     controller=FAST, servo_gain=1.0, hold_place=True,
+                                     hold_credit=True)
+    x0 = np.array([-700.0, 700.0])
+    x1, _ = plant.step(x0, np.array([300.0, 0.0]))
+    assert np.array_equal(plant.loop_move(x0, np.array([300.0, 0.0]), x1), np.zeros(2))
+    y = np.array([0.0, 100.0])
+    x2, _ = plant.step(x1, y)
+    # the step was anchored at the first step's place, (-400, 700), within K of x1
+    added = np.clip(np.array([-400.0, 700.0]) - x1, -500, 500)
+    assert plant.loop_move(x1, y, x2) == pytest.approx(added)
+    assert np.array_equal(plant.loop_move(x0, y, x2), np.zeros(2))  # not a step it took
+    for hold, credit in ((False, True), (True, False)):  # nothing held, or not reported
+        free = PioneerSocialPositioning("one-peak", person=standing, seed=0, walls=True,
+                                        controller=FAST, servo_gain=1.0, hold_place=hold,
+                                        hold_credit=credit)
+        z1, _ = free.step(x0, np.array([300.0, 0.0]))
+        z2, _ = free.step(z1, y)
+        assert np.array_equal(free.loop_move(z1, y, z2), np.zeros(2))
