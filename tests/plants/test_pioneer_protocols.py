@@ -30,10 +30,24 @@ def test_moves_measure_the_thesis_spread(runs: Path) -> None:
 def test_follow_walking_compares_the_arms(runs: Path) -> None:
     import json
     s = json.loads((runs / "follow-walking" / "summary.json").read_text())
-    assert set(s) >= {"ideal", "robot-thesis-limits", "robot-fast"}
+    assert set(s) >= {"ideal", "robot-thesis-limits", "robot-fast", "ideal-realised",
+                      "robot-fast-realised"}
+    # the realised arm's ratio is to the ideal plant learning as it does
+    mine, base = (s[a]["regret"]["median"] for a in ("robot-fast-realised", "ideal-realised"))
+    assert s["robot-fast-realised"]["regret_ratio_to_ideal"] == pytest.approx(mine / base,
+                                                                               abs=1e-4)
     zones = s["robot-fast"]["late_zones"]
     assert sum(zones.values()) == pytest.approx(1.0, abs=1e-3)
     assert (runs / "follow-walking" / "follow-top-view.gif").stat().st_size > 0
+
+
+def test_the_realised_arms_credit_the_realised_move() -> None:
+    from uwl.lab.reproduce.robot import REALISED_TARGET_LIMIT, arm_config
+
+    for arm in ("ideal-realised", "robot-fast-realised"):
+        cfg = arm_config(arm)
+        assert cfg.credit_move == "realised" and cfg.target_limit == REALISED_TARGET_LIMIT
+    assert arm_config("robot-fast").credit_move == "applied"
 
 
 def test_the_page_is_generated(runs: Path, tmp_path: Path) -> None:

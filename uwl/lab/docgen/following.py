@@ -37,7 +37,8 @@ def _s(d: dict[str, Any] | None, unit: str = "", digits: int = 0) -> str:
 
 
 LEARNER_NAMES = {"ideal": "ideal plant", "robot-thesis-limits": "robot, thesis's limits",
-                 "robot-fast": "robot, fast"}
+                 "robot-fast": "robot, fast", "ideal-realised": "ideal plant, realised move",
+                 "robot-fast-realised": "robot, fast, realised move"}
 TAUGHT_NAMES = {"robot-fast-taught": "fast", "robot-fast-forward-taught": "fast, forwards only",
                 "robot-fast-reacting-taught": "fast, reacting person",
                 "robot-thesis-limits-reacting-taught": "thesis's limits, reacting person",
@@ -177,6 +178,14 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "`docs/choices.md`. The thesis's robot is limited to 500 mm/s and π/4 rad/s; the "
         "fast one (1500 mm/s, π/2 rad/s, 600 mm/s²) is our assumption.",
         "",
+        "The first three columns learn with uwl's default configuration. The last two "
+        "learn with `LearnerConfig(credit_move=\"realised\", target_limit=0.2)`: a move "
+        "that gained, or was clicked for, is stored as the control that makes the move the "
+        "robot made (`h(x, x' - x)`, the estimated move), not the control it asked for, and "
+        "every target is kept within 100 mm per step. On the ideal plant the realised move "
+        "is `y` itself, so there only the target limit differs from the default; the "
+        "realised robot arm's ratios are to that ideal arm.",
+        "",
         "### The learner",
         "",
         "| | " + " | ".join(LEARNER_NAMES[a] for a in LEARNERS) + " |",
@@ -199,6 +208,7 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         *ROBOT_ROWS])
     taught = {a: follow[a] for a in TAUGHT if a in follow}
     fast, slow = follow["robot-fast"], follow["robot-thesis-limits"]
+    realised = follow.get("robot-fast-realised")
     lines += [
         "",
         "Zones in the late walks (on the true distance between the bodies: intimate "
@@ -252,6 +262,28 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         f"thesis's limits {slow['late_walks_top_share']['median']:.0%}. Online learning "
         "behind a walking person is not reached: see `docs/choices.md` for what was "
         "measured and what the learner would need.")
+    if realised and ft:
+        lines.append(
+            f"- **Crediting the realised move.** The fast robot's learner that stores the "
+            f"move the robot made, with its targets within 100 mm, holds the top step for "
+            f"{_s(realised['late_walks_top_share'], '', 3)} of the late walks' last steps "
+            f"(the default's {_s(fast['late_walks_top_share'], '', 3)}), and is "
+            f"{realised['late_distance_error_mm']['median']:.0f} mm from the taught place "
+            f"in the late walks (the default's "
+            f"{fast['late_distance_error_mm']['median']:.0f} mm, the taught displacement's "
+            f"{ft['late_distance_error_mm']['median']:.0f} mm); its success is "
+            f"{realised['success_rate']['median']:.2f}. Nearer the person, it is also in "
+            f"their intimate zone more ({realised['late_zones']['intimate']:.0%} of the "
+            f"late walks' time, against {fast['late_zones']['intimate']:.0%}; the taught "
+            f"displacement's {ft['late_zones']['intimate']:.0%}) and meets them more "
+            f"({realised['collisions']} collisions, against {fast['collisions']} and "
+            f"{ft['collisions']}). On the ideal plant the same learner's success is "
+            f"{follow['ideal-realised']['success_rate']['median']:.2f} (the default's "
+            f"{ideal['success_rate']['median']:.2f}): the limit slows the climb there. "
+            "The targets now point the way the "
+            "clicks approved, but the moves the robot makes behind a walker are the "
+            "servo's and the person's corners' more than the learner's, and the estimate's "
+            "error is as large as a step's move: see `docs/choices.md`.")
     if ft and ff:
         lines.append(
             f"- **Backward driving.** With the taught displacement: top share "

@@ -27,7 +27,9 @@ Pioneer (Ch. 7, App. IV-VI), and past the thesis: learning online behind a walki
     one fast enough to (1500 mm/s, π/2 rad/s, 600 mm/s²: our assumption); backwards
     allowed or not; behind a person who reacts to the robot or not; and with the taught
     displacement in place of the learner, which measures what each robot realises of a
-    perfect behaviour.
+    perfect behaviour. The ``robot-fast-realised`` arm's learner credits the move the
+    robot made rather than the control it asked for (``credit_move="realised"``), with
+    its targets kept small (:data:`REALISED_TARGET_LIMIT`).
 
 Success on the robot is judged on the true positions: the top reward step held for the
 walk's last 20 steps (the ideal plant's rule); the top share is the share of those steps
@@ -61,6 +63,7 @@ from plants.pioneer.teacher import SeesTheRobot
 from plants.preference import Peak, Preference
 from plants.social import SocialPositioning
 from uwl.checks import FloatArray
+from uwl.config import LearnerConfig
 from uwl.controller import Controller
 from uwl.lab.reproduce import ReproduceOptions
 from uwl.lab.reproduce.clicks import Route, SimulatedPerson
@@ -253,11 +256,17 @@ REPLAYS = tuple(f"{s}-{mode}" for s in PRE_LEARNT_STARTS_MM for mode in ("forwar
 
 
 # -- follow-walking ----------------------------------------------------------------------------
-LEARNER_ARMS = ("ideal", "robot-thesis-limits", "robot-fast")
+LEARNER_ARMS = ("ideal", "robot-thesis-limits", "robot-fast", "ideal-realised",
+                "robot-fast-realised")
 """The arms that learn: the ideal plant; the robot at the thesis's limits and a fast one,
 both with the following law, the region's wall and the place-holding servo, driving
-backwards when allowed. (The fast one forwards only and both behind a reacting person
+backwards when allowed; and the ideal plant and the fast robot again with a learner that
+credits the realised move (:func:`arm_config`), the robot's ratios taken to that ideal
+arm. (The fast one forwards only and both behind a reacting person
 learnt as little as these on seeds 0 and 1; they run as taught arms, which cost a fifth.)"""
+REALISED_TARGET_LIMIT = 0.2
+"""``target_limit`` of the ``-realised`` arm: targets of at most 100 mm per step (chosen on
+seeds 100-104 among 1, 0.5, 0.3, 0.2 and 0.1; ``docs/choices.md``)."""
 TAUGHT_ARMS = ("robot-fast-taught", "robot-fast-forward-taught", "robot-fast-reacting-taught",
                "robot-thesis-limits-reacting-taught", "robot-fast-vi11-taught")
 """The arms whose displacement is the taught one, ``y = clip(p* - p̂, ±K)``, in place of the
@@ -269,7 +278,9 @@ with VI-11 and feed-forward, without the wall, the servo or a walk under way: th
 these protocols used before the following law."""
 ARMS = LEARNER_ARMS + TAUGHT_ARMS
 """Every arm of ``follow-walking``."""
-ROBOT_ARMS = ARMS[1:]
+IDEAL_ARMS = ("ideal", "ideal-realised")
+"""The arms on the ideal plant."""
+ROBOT_ARMS = tuple(a for a in ARMS if a not in IDEAL_ARMS)
 
 
 class TaughtDisplacement:
@@ -360,15 +371,34 @@ class SideTeacher(Teacher):
         return self._current().feedback(x, x_next)
 
 
+def arm_config(arm: str) -> LearnerConfig:
+    """The configuration a learner arm of ``follow-walking`` learns with.
+
+    Parameters
+    ----------
+    arm
+        One of :data:`LEARNER_ARMS`.
+
+    Returns
+    -------
+    LearnerConfig
+        uwl's default; for an arm ending ``-realised``, the realised move credited
+        (``credit_move="realised"``) and targets within :data:`REALISED_TARGET_LIMIT` K.
+    """
+    if arm.endswith("-realised"):
+        return LearnerConfig(credit_move="realised", target_limit=REALISED_TARGET_LIMIT)
+    return LearnerConfig()
+
+
 def _person(plant: SocialPositioning, seed: int) -> Teacher:
     clicks = SideTeacher(plant, seed)
     return SeesTheRobot(clicks, plant) if isinstance(plant, PioneerSocialPositioning) else clicks
 
 
 def _plant(arm: str, seed: int) -> SocialPositioning:
-    if arm == "ideal":
+    if arm in IDEAL_ARMS:
         return SocialPositioning(LEFT)
-    name = arm.removesuffix("-taught")
+    name = arm.removesuffix("-taught").removesuffix("-realised")
     robot = FAST_ROBOT if "fast" in name else RobotParams()
     control = FAST_TRACKING if "fast" in name else THESIS_TRACKING
     if "forward" in name:
@@ -384,11 +414,14 @@ def _plant(arm: str, seed: int) -> SocialPositioning:
                                     hold_place=not arm.endswith("-taught"))
 
 
-def follow_arm(arm: str, seed: int, budget: Budget, folder: Path) -> dict[str, Any]:
-    """One arm of one seed of ``follow-walking``: per-walk success, regret and measures."""
+def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
+               config: LearnerConfig | None = None) -> dict[str, Any]:
+    """One arm of one seed of ``follow-walking``: per-walk success, regret and measures.
+
+    ``config`` replaces the arm's learner configuration (:func:`arm_config`)."""
     plant = _plant(arm, seed)
     learner: Controller = (TaughtDisplacement(plant) if arm.endswith("-taught")
-                           else Learner(plant, seed=seed))
+                           else Learner(plant, config or arm_config(arm), seed=seed))
     teacher = _person(plant, seed)
     starts = draw_starts(plant, budget.walks, budget.slope_starts, seed)
     walks: list[dict[str, Any]] = []
@@ -507,7 +540,7 @@ def run_follow(options: ReproduceOptions) -> dict[str, Any]:
             "walks_to_competence_right": spread([_competence(r, budget.switch + 1,
                                                              budget.walks) for r in rows]),
             "first_walk_regret": spread([r[0]["regret"] for r in rows])}
-        if arm != "ideal":
+        if arm not in IDEAL_ARMS:
             a["first_walk_distance_error_mm"] = spread([r[0]["distance_error_mm"] for r in rows])
             late = [w for r in rows for w in r
                     if budget.switch - half < w["walk"] <= budget.switch
@@ -526,8 +559,11 @@ def run_follow(options: ReproduceOptions) -> dict[str, Any]:
                                       for k in ("median", "p95", "in_range_share",
                                                 "in_range_median", "in_range_p95")}
         summary[arm] = a
-    ideal = summary["ideal"]
-    for arm in ARMS[1:]:
+    for arm in ARMS:
+        if arm in IDEAL_ARMS:
+            continue
+        # the same learner on the ideal plant: a -realised arm's is ideal-realised
+        ideal = summary["ideal-realised" if arm.endswith("-realised") else "ideal"]
         for key in ("success_rate", "regret", "top_share", "late_walks_top_share"):
             mine, base = summary[arm][key]["median"], ideal[key]["median"]
             summary[arm][f"{key}_ratio_to_ideal"] = (round(mine / base, 4) if base else None)
