@@ -5,7 +5,8 @@
 the numbers behind it as ``docs/comparison.json``. SAC and PPO runs are long, so by default
 they are only loaded from the cache (``runs/compare/PREFERENCE/runs/``, filled by
 ``uwl compare`` or ``python -m uwl.lab.compare.runs``); the seeds that have none are reported as
-missing. uwl, linear reward-inaction and the oracle are run where the cache lacks them.
+missing. uwl, linear reward-inaction, TAMER, COACH and the oracle are run where the cache
+lacks them.
 The figures of ``uwl bench --vs sac`` and ``uwl reproduce ch4-rl`` are read from their
 JSON outputs when given.
 """
@@ -203,8 +204,9 @@ def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, li
         "The thesis argues that its learner needs orders of magnitude fewer walks than "
         "reinforcement learning. This page measures that on two preferences against the "
         "thesis's own reinforcement learner (linear reward-inaction, Ch. 4), against what a "
-        "user would pick today (SAC and PPO from stable-baselines3), and against an oracle "
-        "that knows the reward surface.",
+        "user would pick today (SAC and PPO from stable-baselines3), against the learners "
+        "from a person's signal (TAMER and COACH, told ΔR on every step as uwl is), and "
+        "against an oracle that knows the reward surface.",
         "",
         "## The targets",
         "",
@@ -244,6 +246,9 @@ def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, li
         "and keeps Ch. 4's goal detector: once on the top step it stands still for the rest "
         "of the walk. Without it, LRI could never hold the goal (staying gives ΔR = 0 and "
         "ΔRs = 0, which 4.2 penalises), so the detector favours LRI here.",
+        "- **TAMER and COACH** (`uwl.baselines.Tamer`, `uwl.baselines.Coach`, with their "
+        "defaults, those of [teachers](teachers.md)): told ΔR on every step, a graded "
+        f"signal both take; {b.walks} walks.",
         f"- **SAC and PPO** (stable-baselines3, `uwl.lab.sb3.train_sb3`): trained "
         f"online from scratch on `uwl/SocialPositioning-v0` (the action in [-1, 1] scaled to "
         f"K = 500 mm), one environment, CPU, seeded; a budget of {b.sb3_steps:,} environment "
