@@ -196,6 +196,13 @@ def _walks(method: str, walks: int, quick: bool) -> int:
     return min(walks, SAC_WALKS) if method == "sac" and not quick else walks
 
 
+def _cache_key(method: str, walks: int, steps: int, quick: bool) -> dict[str, Any]:
+    """What a cached record of ``method`` depends on: its walks (:func:`_walks`), the
+    walks' length, the budget and the memory's resolution."""
+    return {"walks": _walks(method, walks, quick), "steps": steps, "quick": quick,
+            "method": method, "resolution": RESOLUTION}
+
+
 def _task(seed: int, out: Path, quick: bool) -> dict[str, Any]:
     import json
 
@@ -210,15 +217,13 @@ def _task(seed: int, out: Path, quick: bool) -> dict[str, Any]:
                                     or (quick and name != "dc-motor")):
                 continue  # a quick run checks SAC's path on one plant
             path = out / f"seed-{seed}" / f"{name}-{method}.json"
-            n = _walks(method, walks, quick)
-            key = {"walks": n, "steps": steps, "quick": quick, "method": method,
-                   "resolution": RESOLUTION}
+            key = _cache_key(method, walks, steps, quick)
             if path.exists():
                 data = json.loads(path.read_text())
                 if data.get("key") == key:
                     found[f"{name}/{method}"] = data
                     continue
-            data = {"key": key, **run_set_point(name, method, seed, n, steps)}
+            data = {"key": key, **run_set_point(name, method, seed, key["walks"], steps)}
             path.parent.mkdir(parents=True, exist_ok=True)
             atomic_write_bytes(path, (json.dumps(data) + "\n").encode())
             found[f"{name}/{method}"] = data
@@ -347,8 +352,7 @@ def reuse_records(summary_json: Path, out: Path, methods: list[str]) -> list[Pat
         walks = (data.get("sac_walks", data["walks"]) if method == "sac" else data["walks"])
         if walks != _walks(method, data["walks"], quick):
             continue
-        key = {"walks": walks, "steps": data["steps"], "quick": quick, "method": method,
-               "resolution": RESOLUTION}
+        key = _cache_key(method, data["walks"], data["steps"], quick)
         for seed, rec in row["runs"].items():
             path = out / f"seed-{seed}" / f"{row['plant']}-{method}.json"
             if path.exists():
