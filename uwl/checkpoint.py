@@ -214,6 +214,7 @@ def learner_state(learner: Checkpointed, teacher: Teacher | None = None) -> Stat
         "probe_held": None if prober.held is None else prober.held.tolist(),
         "probe_remaining": prober.remaining,
         "probe_lost": prober.lost,
+        "probe_from_below": prober.from_below,
         "probe_fails": [[*cell, n] for cell, n in prober.fails.items()],
         "probe_walled": None if prober.walled is None else list(prober.walled),
         "probe_origin": None if prober.origin is None else list(prober.origin),
@@ -542,8 +543,10 @@ def _restore(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: Plant,
     prober.held = None if held is None else np.array(held, dtype=np.float64)
     prober.remaining = int(meta.get("probe_remaining", 0))
     prober.lost = bool(meta.get("probe_lost", True))
+    prober.from_below = bool(meta.get("probe_from_below", False))  # before loss probes
     learner.level = float(meta.get("walk_level", 0.0))  # before hold_best: a new walk
     learner.best = float(meta.get("walk_best", 0.0))
+    learner.prober.below = 0 < learner.best and learner.level < learner.best - 1e-12
     last = meta.get("walk_last")
     learner.walk_end = None if last is None else np.array(last, dtype=np.float64)
     walled = meta.get("probe_walled")  # a checkpoint from before wall probes holds none

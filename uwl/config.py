@@ -179,6 +179,20 @@ class LearnerConfig:
     it there, ``h(x, 0)`` (:meth:`uwl.memory.TrainingMemory.hold`): a top step narrower
     than the field's moves is then held rather than crossed, since no rule gives the top
     itself a target otherwise. Needs ``h``. Not in the thesis."""
+    still_band: float = 0.0
+    """In a memory cell that holds a target, a control whose move by the plant's model ``g``
+    (8-5) is shorter than this share of a cell on every axis is applied as the control
+    that keeps the state, ``h(x, 0)``: a dead band. A field a little off zero on a top
+    carries the robot across it at moves too small to see, and a person's "good" for a
+    robot that looks settled credits that creep. Where no cell's target is held the field
+    is the networks' extrapolation and is applied as it is. Needs ``h``; 0 (the thesis)
+    applies every control as it is. Not in the thesis."""
+    loss_probe: bool = False
+    """While a walk is below the best reward it has reached (it gained and then lost
+    some), the probe wait of its state is the shortest, whatever its block's back-off: a
+    walk that crept off a flat top is then one probe from it, where the back-off earned
+    on the top itself would leave it a reward step below for the rest of the walk. Not in
+    the thesis."""
     excursion_growth: bool = False
     """An excursion (``probe_steps > 1``) is held for one more ``probe_steps`` for each
     probe round that found nothing in its block, up to four times ``probe_steps``: a flat
@@ -246,6 +260,8 @@ class LearnerConfig:
             raise UwlInputError(f"hidden must be at least 1, got {self.hidden}")
         if self.probe_steps < 1:
             raise UwlInputError(f"probe_steps must be >= 1, got {self.probe_steps}")
+        if not 0 <= self.still_band < 1:
+            raise UwlInputError(f"still_band must be in [0, 1), got {self.still_band}")
         if not 0 < self.probe_shrink <= 1:
             raise UwlInputError(f"probe_shrink must be in (0, 1], got {self.probe_shrink}")
         if not (0.0 <= self.slope_floor < 1.0):
@@ -336,8 +352,9 @@ class LearnerConfig:
         seeds than the default, but one claim of the thesis's protocols that the default
         keeps (System R corrupts the upper peak) is lost with it, so it is not the
         default. It also grows excursions where they find nothing, probes afresh at a
-        wall, holds the walk's best reward, keeps targets within 0.8 K and the output's
-        slope at least 0.05 (``wall_probe``, ``excursion_growth``, ``hold_best``,
+        wall, holds the walk's best reward, probes at once where a walk has lost some of
+        the reward it gained, keeps targets within 0.8 K and the output's slope at least
+        0.05 (``wall_probe``, ``excursion_growth``, ``hold_best``, ``loss_probe``,
         ``target_limit``, ``slope_floor``).
 
         Parameters
@@ -352,7 +369,7 @@ class LearnerConfig:
         """
         return cls(system=system, hindsight=400, probe_steps=8, probe_block=6,
                    quiet_per_walk=True, wall_probe=True, excursion_growth=True,
-                   hold_best=True, target_limit=0.8, slope_floor=0.05)
+                   hold_best=True, loss_probe=True, target_limit=0.8, slope_floor=0.05)
 
     @classmethod
     def for_people(cls, credit_weights: tuple[float, ...] = (1.0,), system: System = "AR"
@@ -363,11 +380,13 @@ class LearnerConfig:
         Clicks (``binary_feedback``) credited over ``credit_weights`` (the person's delay,
         e.g. ``tuple(ReactionDelay().weights(dt))``), each cell's target the
         credit-weighted mean of the moves clicked for there (``click_evidence=5``),
-        rewarding clicks alone taught (``penalty_credit="none"``), and probes of half the
+        rewarding clicks alone taught (``penalty_credit="none"``), probes of half the
         default's size (``exploration=0.15``): with a comment on a few percent of steps
         a probe is rarely judged, and one that leaves the top step costs the walk more
-        than it tells. Not the default for ``binary_feedback``: the thesis's rules 6-3
-        and 6-4 stay that.
+        than it tells; and a dead band (``still_band=0.1``): in a taught cell a move
+        under a tenth of a cell is not made, so a person's "good" for a settled robot
+        does not teach it to creep off the top. Not the default for ``binary_feedback``:
+        the thesis's rules 6-3 and 6-4 stay that.
 
         Parameters
         ----------
@@ -383,7 +402,7 @@ class LearnerConfig:
         """
         return cls(system=system, binary_feedback=True, credit_weights=credit_weights,
                    click_evidence=PEOPLE_EVIDENCE, penalty_credit="none",
-                   exploration=PEOPLE_EXPLORATION)
+                   exploration=PEOPLE_EXPLORATION, still_band=PEOPLE_BAND)
 
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain JSON values.
@@ -431,10 +450,13 @@ PEOPLE_EVIDENCE = 5.0
 """``click_evidence`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
 PEOPLE_EXPLORATION = 0.15
 """``exploration`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
+PEOPLE_BAND = 0.1
+"""``still_band`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109 (of 0.1 and
+0.25)."""
 SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_share",
                                      "advantage_ceiling", "advantage_undo", "dither",
                                      "dither_when", "wall_probe", "excursion_growth",
-                                     "hold_best", "target_limit")
+                                     "hold_best", "target_limit", "loss_probe", "still_band")
 """The fields of :mod:`uwl.selection` and the later opt-in fields of probing and the
 memory, left out of :meth:`LearnerConfig.to_dict` at their defaults."""
 CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit", "credit_move")

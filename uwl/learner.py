@@ -101,6 +101,8 @@ class Learner:
         self._hindsight_on = plant.has_inverse and plant.m >= plant.n and cfg.hindsight > 0
         self._wall_probe = cfg.wall_probe and cfg.exploration > 0
         self._hold = plant.has_inverse and cfg.hold_best
+        # the walk's reward level is followed for the hold and for loss probes
+        self._track = self._hold or (cfg.loss_probe and cfg.exploration > 0)
         # without h there is no realised control to find: y is credited (credit_move)
         self._realised = plant.has_inverse and cfg.credit_move == "realised"
         self.level = 0.0
@@ -154,7 +156,7 @@ class Learner:
         """
         xv = self._check_state("state x", x)
         u = self.scaling(xv)
-        y = self.networks(u) * self._limit
+        y = self._banded(xv, self.networks(u) * self._limit)
         if not explore:
             self.prober.cancel()
             return np.asarray(y, dtype=np.float64)
@@ -163,6 +165,20 @@ class Learner:
         if self.selection is not None:
             return self.selection.dither(self.prober.move(cell, y))
         return self.prober.move(cell, y)
+
+    def _banded(self, x: FloatArray, y: FloatArray) -> FloatArray:
+        """``y``, or ``h(x, 0)`` where its move by ``g`` is inside the ``still_band`` and the
+        state's cell holds a target (elsewhere the field is the networks' extrapolation,
+        and a robot kept still there would go unjudged)."""
+        band = self.config.still_band
+        if band <= 0 or not self.plant.has_inverse:
+            return y
+        move = as_vector("g(y, x)", self.plant.g(y, x), self.plant.n)
+        if (np.all(np.abs(move) < band * self.memory.width)
+                and self.memory.target(self.memory.cell(x)) is not None):
+            still = as_vector("h(x, dx)", self.plant.h(x, np.zeros_like(x)), self._m)
+            return np.clip(still, -self._limit, self._limit)
+        return y
 
     def begin_walk(self) -> None:
         """Start a new walk (an episode): the quiet spell and the walk's path end here.
@@ -177,6 +193,7 @@ class Learner:
         if self.config.quiet_per_walk:
             self.prober.quiet = 0
         self.level = self.best = 0.0
+        self.prober.below = False
         self.prober.lost = True
         self.prober.cancel()
         self.path.clear()
@@ -308,8 +325,8 @@ class Learner:
             mem.remember(move)
             return updates
         # the walk goes on where the last move ended; else its level is not known yet
-        goes_on = self._hold and self.walk_end is not None and np.array_equal(self.walk_end, x)
-        hold = self._hold_target(x, d) if goes_on else None
+        goes_on = self._track and self.walk_end is not None and np.array_equal(self.walk_end, x)
+        hold = self._hold_target(x, d) if goes_on and self._hold else None
         hindsight = None
         if self._hindsight_on:
             move = Move(k, x, y, x_next)
@@ -326,7 +343,7 @@ class Learner:
             up = mem.hold(k, x, hold, d, cell=cell)
             if up is not None:
                 updates.append(up)
-        if self._hold:
+        if self._track:
             self._climb(x_next, d, goes_on)
         if hindsight is not None:
             for c, xj, target, gain in hindsight:
@@ -349,6 +366,8 @@ class Learner:
         self.level += d
         self.best = max(self.best, self.level)
         self.walk_end = x_next.copy()
+        # below a best above where the walk began: it gained reward, then lost some
+        self.prober.below = self.best > 0 and self.level < self.best - 1e-12
 
     def _extend_path(self, move: Move, d: float) -> None:
         path = self.path

@@ -12,7 +12,9 @@ per side, so that a top spread over many cells is not probed afresh in each. Unt
 walk has gained any reward, a probe is an excursion: held for up to ``probe_steps`` steps
 while nothing comes, so that it crosses a flat area to the slope rather than being pulled
 back by the field at once; not with clicks (``binary_feedback``), whose silence says
-nothing of the reward.
+nothing of the reward. With ``loss_probe``, while a walk is below the best reward it has
+reached the wait is the shortest, and a round made there does not back its block off: a
+walk that crept off a flat top is not on a top, whatever the block learnt on the top itself.
 """
 
 from __future__ import annotations
@@ -66,6 +68,10 @@ class Prober:
         """The cell an excursion under way started from: its round is that block's."""
         self.walled: Cell | None = None
         """The block where a wall stopped the last move (:meth:`blocked`), else ``None``."""
+        self.below = False
+        """Whether the walk is below the best reward it has reached (``loss_probe``)."""
+        self.from_below = False
+        """Whether the last probe was made below the walk's best (``loss_probe``)."""
         self.fails: dict[Cell, int] = {}
         """Per block of cells (:meth:`block`), the probe rounds that found nothing better
         there."""
@@ -91,6 +97,8 @@ class Prober:
         """
         cfg = self.config
         if self.walled is not None and self.block(cell) == self.walled:
+            return float(cfg.exploration_after)
+        if self.below and cfg.loss_probe:
             return float(cfg.exploration_after)
         fails = self.fails.get(self.block(cell), 0)
         return float(min(cfg.exploration_after * cfg.exploration_backoff ** fails,
@@ -135,6 +143,7 @@ class Prober:
             return self.held.copy()
         if cell is not None and self.active and self.quiet >= self.wait(cell):
             self.probing = cell
+            self.from_below = self.below
             move = self.probe(y, self.shrink(cell))
             # not for clicks: a person is silent on most steps, so silence does not say
             # that the reward is flat, and an excursion would leave what was taught
@@ -224,6 +233,8 @@ class Prober:
             self.fails.pop(self.block(cell), None)
             return
         self.turn += 1
+        if self.from_below and self.config.loss_probe:
+            return  # from below the walk's best it was no top: its rounds do not back it off
         # a round found nothing better (for "axes": no direction did): wait longer here
         if self.config.probe == "random" or self.turn % (2 * self.m) == 0:
             block = self.block(cell)

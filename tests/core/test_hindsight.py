@@ -10,29 +10,15 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from movers import Mover
 
 from uwl import Learner, LearnerConfig, UwlInputError
 from uwl.memory import TrainingMemory
-from uwl.plant import Plant
 from uwl.probing import Prober
 
 HINDSIGHT = LearnerConfig.with_hindsight()
 
 
-class Mover(Plant):
-    """The state moves by the control; K = 500."""
-
-    def __init__(self) -> None:
-        super().__init__([-1500.0, -1500.0], [1500.0, 1500.0], [500.0, 500.0])
-
-    def g(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
-        return np.asarray(y, dtype=np.float64)
-
-    def h(self, x: np.ndarray, dx: np.ndarray) -> np.ndarray:
-        return np.asarray(dx, dtype=np.float64)
-
-    def reward(self, x: np.ndarray) -> float:
-        return 0.0
 
 
 def walk(learner: Learner, moves: list[tuple[float, float, float]],

@@ -13,28 +13,14 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from movers import Mover
 
 from uwl import Learner, LearnerConfig, UwlInputError
-from uwl.plant import Plant
 from uwl.probing import Prober
 
 LIMIT = np.array([500.0, 500.0])
 
 
-class Mover(Plant):
-    """The state moves by the control; K = 500."""
-
-    def __init__(self) -> None:
-        super().__init__([-1500.0, -1500.0], [1500.0, 1500.0], [500.0, 500.0])
-
-    def g(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
-        return np.asarray(y, dtype=np.float64)
-
-    def h(self, x: np.ndarray, dx: np.ndarray) -> np.ndarray:
-        return np.asarray(dx, dtype=np.float64)
-
-    def reward(self, x: np.ndarray) -> float:
-        return 0.0
 
 
 def walled(**kw: object) -> Learner:
@@ -236,3 +222,81 @@ def test_an_excursions_round_is_counted_on_the_block_it_started_from() -> None:
     p.move((20,), np.zeros(1))
     p.feedback(0.1)  # found better at its end: the block it started from probes soon again
     assert p.fails == {} and p.origin is None
+
+
+# -- loss probes (LearnerConfig.loss_probe) ----------------------------------------------------
+def lossy(**kw: object) -> Learner:
+    return Learner(Mover(), LearnerConfig(loss_probe=True, exploration_after=10, **kw),  # type: ignore[arg-type]
+                   seed=0)
+
+
+def test_below_the_walks_best_the_probe_wait_is_the_shortest() -> None:
+    learner = lossy(probe_block=6)  # 100 and 200 share a block of 6 cells of 50
+    x1, x2 = np.array([100.0, 0.0]), np.array([200.0, 0.0])
+    block = learner.prober.block(learner.memory.cell(x2))
+    learner.prober.fails[block] = 3  # backed off to 10 * 2^3 = 80
+    learner.observe(np.zeros(2), x1, x1, 0.2)  # gains 0.2: the walk's best
+    assert not learner.prober.below and learner.probe_wait(x2) == 80.0
+    learner.observe(x1, np.array([100.0, 0.0]), x2, -0.1)  # loses 0.1 of it
+    assert learner.prober.below and learner.probe_wait(x2) == 10.0
+    learner.observe(x2, np.array([-100.0, 0.0]), x1, 0.1)  # back at the best
+    assert not learner.prober.below and learner.probe_wait(x1) == 80.0
+
+
+def test_no_short_wait_where_the_walk_gained_nothing_or_without_the_field() -> None:
+    x1 = np.array([100.0, 0.0])
+    learner = lossy()
+    learner.prober.fails[learner.prober.block(learner.memory.cell(x1))] = 3
+    learner.observe(np.zeros(2), x1, x1, -0.1)  # below where it began, never above it
+    assert not learner.prober.below and learner.probe_wait(x1) == 80.0
+    plain = Learner(Mover(), LearnerConfig(exploration_after=10), seed=0)
+    plain.prober.fails[plain.prober.block(plain.memory.cell(2 * x1))] = 3
+    plain.observe(np.zeros(2), x1, x1, 0.2)
+    plain.observe(x1, x1, 2 * x1, -0.1)
+    assert plain.probe_wait(2 * x1) == 80.0
+
+
+def test_a_round_from_below_the_best_does_not_back_off_but_one_from_it_does() -> None:
+    cfg = LearnerConfig(exploration=0.2, exploration_after=1, probe="axes", loss_probe=True)
+    p = Prober(cfg, np.array([500.0]), np.random.default_rng(0))  # one axis: rounds of 2
+    p.feedback(0.0)
+    p.below = True
+    for _ in range(2):  # a whole round from below: both probes find nothing
+        p.move((0,), np.zeros(1))
+        p.feedback(0.0)
+    assert p.fails == {}
+    p.below = False
+    for d in (-0.1, 0.0):  # a round from the best: the first probe loses (below after it)
+        p.move((0,), np.zeros(1))
+        p.below = d < 0
+        p.feedback(d)
+    assert p.fails == {(0,): 1}
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.sampled_from([-0.2, -0.1, 0.0, 0.1, 0.2]), min_size=1, max_size=15))
+def test_the_wait_is_the_shortest_exactly_while_below_a_gained_best(ds: list) -> None:
+    learner = lossy(exploration_max_wait=400)
+    x = np.zeros(2)
+    y = np.array([60.0, 0.0])
+    level = best = 0.0
+    for d in ds:
+        block = learner.prober.block(learner.memory.cell(x + y))
+        learner.prober.fails[block] = 4
+        learner.observe(x, y, x + y, d)
+        x = x + y
+        level += d
+        best = max(best, level)
+        below = best > 0 and level < best - 1e-12
+        assert learner.probe_wait(x) == (10.0 if below else 160.0)
+
+
+def test_the_probe_from_below_is_kept_in_a_checkpoint(tmp_path: Path) -> None:
+    learner = lossy()
+    x1 = np.array([100.0, 0.0])
+    learner.observe(np.zeros(2), x1, x1, 0.2)
+    learner.observe(x1, x1, 2 * x1, -0.1)
+    learner.prober.from_below = True
+    learner.save(tmp_path / "l.npz")
+    back = Learner.load(tmp_path / "l.npz", Mover())
+    assert back.prober.below and back.prober.from_below
