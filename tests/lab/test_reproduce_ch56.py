@@ -238,3 +238,14 @@ def test_quick_labels_only_summaries_with_verdicts() -> None:
     assert [c["verdict"] for c in got["claims"]] == ["reproduced", "reproduced",
                                                      "not reproduced"]
     assert "note" not in claims[0]  # the summary given is left as it was
+
+
+def test_teachers_page_bounds_the_ratio_of_a_method_that_never_got_there() -> None:
+    from uwl.lab.docgen.teachers import _ratio
+
+    assert _ratio("tamer", 26.0, None, "walks", 40) == (
+        "tamer did not become competent on the median seed (uwl: 26 walks; it needs more "
+        "than the 40 walks, so at least 1.54 times uwl's)")
+    assert _ratio("tamer", 20.0, 60.0, "clicks") == (
+        "tamer needs 3.00 times uwl's clicks (60 against 20)")
+    assert _ratio("tamer", None, 60.0, "clicks").startswith("no ratio")

@@ -36,12 +36,18 @@ def _clicks(cell: dict[str, Any]) -> str:
     return _num(cell["clicks_to_competence"]["median"], 0)
 
 
-def _ratio(name: str, a: float | None, b: float | None, what: str) -> str:
-    """How many times uwl's ``a`` the method ``name`` needs (``b``), in words."""
+def _ratio(name: str, a: float | None, b: float | None, what: str,
+           budget: int | None = None) -> str:
+    """How many times uwl's ``a`` the method ``name`` needs (``b``), in words; where
+    ``name`` never got there within ``budget`` walks, the least ratio that implies."""
     if a is None:
         return "no ratio: uwl did not become competent on the median seed"
     if b is None:
-        return f"{name} did not become competent on the median seed (uwl: {_num(a, 1)} {what})"
+        bound = ("" if budget is None or not a else
+                 f"; it needs more than the {budget} walks, so at least "
+                 f"{budget / a:.2f} times uwl's")
+        return (f"{name} did not become competent on the median seed (uwl: {_num(a, 1)} "
+                f"{what}{bound})")
     return f"{name} needs {b / a:.2f} times uwl's {what} ({_num(b, 1)} against {_num(a, 1)})"
 
 
@@ -143,7 +149,7 @@ def page(summary: dict[str, Any]) -> str:
     for m in ("tamer", "coach"):
         lines.append(f"- Recovery after the change, {m} (target: at least twice uwl's walks): "
                      + _ratio(m, ua, change[m]["after"]["walks_to_competence_median"],
-                              "walks") + ".")
+                              "walks", summary["budget"]["walks"]) + ".")
     return "\n".join(lines) + "\n"
 
 
