@@ -80,6 +80,13 @@ class LearnerConfig:
     """How a penalising click is credited (with ``binary_feedback``, :mod:`uwl.credit`):
     ``"window"`` over ``credit_weights`` as a rewarding one, ``"heard"`` to the move it is
     heard on alone (rule 6-4 as written), ``"none"`` not at all. Not in the thesis."""
+    penalty_erosion: float = 0.0
+    """With ``click_evidence``, a penalising click takes ``share`` times this from the
+    credit ``W`` of the cell of every move it is credited to over ``credit_weights``
+    (never below 0), whatever ``penalty_credit`` says of targets: a cell whose moves keep
+    being called bad, as where a person has changed their mind, is then taught afresh by
+    the next rewarding click, while a rare wrong penalty only makes the cell a little more
+    ready to change. 0 leaves the credit to rewarding clicks alone. Not in the thesis."""
     credit_move: CreditMove = "applied"
     """The control a move that gained (rule 8-6) or was clicked for (rule 6-3, and the
     moves late clicks are credited to) is stored as. ``"applied"``: the control ``y``
@@ -260,6 +267,9 @@ class LearnerConfig:
             raise UwlInputError(f"hidden must be at least 1, got {self.hidden}")
         if self.probe_steps < 1:
             raise UwlInputError(f"probe_steps must be >= 1, got {self.probe_steps}")
+        if not (math.isfinite(self.penalty_erosion) and self.penalty_erosion >= 0):
+            raise UwlInputError("penalty_erosion must be a number >= 0, got "
+                                f"{self.penalty_erosion}")
         if not 0 <= self.still_band < 1:
             raise UwlInputError(f"still_band must be in [0, 1), got {self.still_band}")
         if not 0 < self.probe_shrink <= 1:
@@ -385,7 +395,10 @@ class LearnerConfig:
         a probe is rarely judged, and one that leaves the top step costs the walk more
         than it tells; and a dead band (``still_band=0.1``): in a taught cell a move
         under a tenth of a cell is not made, so a person's "good" for a settled robot
-        does not teach it to creep off the top. Not the default for ``binary_feedback``:
+        does not teach it to creep off the top; and penalties that teach no target but
+        erode the credit of the cells they are credited to (``penalty_erosion=1``), so
+        that where a person keeps calling the moves bad, as after a change of mind, the
+        next rewarding click teaches afresh. Not the default for ``binary_feedback``:
         the thesis's rules 6-3 and 6-4 stay that.
 
         Parameters
@@ -402,7 +415,8 @@ class LearnerConfig:
         """
         return cls(system=system, binary_feedback=True, credit_weights=credit_weights,
                    click_evidence=PEOPLE_EVIDENCE, penalty_credit="none",
-                   exploration=PEOPLE_EXPLORATION, still_band=PEOPLE_BAND)
+                   exploration=PEOPLE_EXPLORATION, still_band=PEOPLE_BAND,
+                   penalty_erosion=PEOPLE_EROSION)
 
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain JSON values.
@@ -450,6 +464,8 @@ PEOPLE_EVIDENCE = 5.0
 """``click_evidence`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
 PEOPLE_EXPLORATION = 0.15
 """``exploration`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
+PEOPLE_EROSION = 1.0
+"""``penalty_erosion`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
 PEOPLE_BAND = 0.1
 """``still_band`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109 (of 0.1 and
 0.25)."""
@@ -459,7 +475,8 @@ SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_s
                                      "hold_best", "target_limit", "loss_probe", "still_band")
 """The fields of :mod:`uwl.selection` and the later opt-in fields of probing and the
 memory, left out of :meth:`LearnerConfig.to_dict` at their defaults."""
-CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit", "credit_move")
+CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit", "credit_move",
+                                  "penalty_erosion")
 """The fields of :mod:`uwl.credit` and ``credit_move``, left out of
 :meth:`LearnerConfig.to_dict` at their defaults."""
 OMITTED_AT_DEFAULT: tuple[str, ...] = SELECTION_FIELDS + CREDIT_FIELDS

@@ -416,12 +416,16 @@ class Learner:
         if d > 0:
             return [mem.binary_reward(k, mv.x, mv.y, share=share, evidence=cap)
                     for share, mv in credited]
+        eroded = [(mem.cell(mv.x), share * cfg.penalty_erosion) for share, mv in credited
+                   if cfg.penalty_erosion > 0 and cap > 0]
         credited = penalised(credited, move, cfg.penalty_credit)
-        if undo is None or not credited:
-            return []
         # all first: a refused one leaves the memory as it was
         targets = [undo if mv is move else self._undo(mv.x, mv.y, mv.x_next)
-                   for _, mv in credited]
+                   for _, mv in credited] if undo is not None else []
+        for cell, amount in eroded:
+            mem.erode(cell, amount)
+        if undo is None or not credited:
+            return []
         return [mem.binary_penalty(k, mv.x_next, target, share=share, evidence=cap)
                 for (share, mv), target in zip(credited, targets, strict=True)
                 if target is not None]

@@ -454,6 +454,39 @@ class TrainingMemory:
         i = self._index.get(cell)
         return 0.0 if i is None else float(self._evidence[i])
 
+    def erode(self, cell: tuple[int, ...], amount: float) -> float:
+        """Take ``amount`` from a cell's credit ``W(x̂)``, never below 0; its target stays.
+
+        A penalising click does it to the cells of the moves it is credited to
+        (``LearnerConfig.penalty_erosion``), so that the next rewarding click there moves
+        the target further. Not in the thesis.
+
+        Parameters
+        ----------
+        cell
+            The cell ``x̂``.
+        amount
+            The credit to take, ``>= 0``.
+
+        Returns
+        -------
+        float
+            The cell's credit after it; 0 for a cell that holds nothing.
+
+        Raises
+        ------
+        UwlInputError
+            If ``amount`` is not a number ``>= 0``; nothing is changed.
+        """
+        if isinstance(amount, bool) or not isinstance(amount, int | float) or not (
+                math.isfinite(amount) and amount >= 0):
+            raise UwlInputError(f"the credit to erode must be a number >= 0, got {amount!r}")
+        i = self._index.get(cell)
+        if i is None:
+            return 0.0
+        self._evidence[i] = max(0.0, float(self._evidence[i]) - float(amount))
+        return float(self._evidence[i])
+
     def _click(self, step: int, cell: tuple[int, ...], rule: Rule, target: FloatArray,
                share: float, evidence: float) -> Update:
         if evidence <= 0:

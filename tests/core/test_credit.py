@@ -134,3 +134,71 @@ def test_for_people_weighs_clicks_and_leaves_the_thesis_rule_the_default() -> No
     plain = LearnerConfig(binary_feedback=True)
     assert (plain.click_evidence, plain.penalty_credit) == (0.0, "window")
     assert LearnerConfig.faithful().click_evidence == 0.0
+
+
+def test_erosion_takes_credit_and_leaves_the_target() -> None:
+    mem = small_memory()
+    x = np.array([12.0, 37.0])
+    for k in range(3):  # W = 3
+        mem.binary_reward(k, x, np.array([4.0, -2.0]), evidence=5.0)
+    assert mem.erode((1, 3), 1.5) == 1.5
+    assert mem.target((1, 3)).tolist() == [4.0, -2.0]
+    # W = 1.5: the next click moves the target 1 / 2.5 of the way, (4, -2) + 0.4 (-5, 5)
+    up = mem.binary_reward(3, x, np.array([-1.0, 3.0]), evidence=5.0)
+    assert up.new_target == pytest.approx((2.0, 0.0))
+    assert mem.erode((1, 3), 10.0) == 0.0  # never below 0
+    assert mem.erode((9, 9), 1.0) == 0.0  # a cell that holds nothing
+    for bad in (-1.0, float("nan"), True):
+        with pytest.raises(UwlInputError, match="erode"):
+            mem.erode((1, 3), bad)  # type: ignore[arg-type]
+
+
+def test_a_penalty_erodes_the_credited_cells_without_teaching_them() -> None:
+    from movers import Mover
+
+    from uwl import Learner
+
+    cfg = LearnerConfig(binary_feedback=True, click_evidence=5.0, penalty_credit="none",
+                        penalty_erosion=0.25, credit_weights=(0.5, 1.0))
+    learner = Learner(Mover(), cfg, seed=0)
+    # cells of 50: a, b, c in cells 30, 32 and 34 of the first axis
+    a, b, c = np.array([0.0, 0.0]), np.array([100.0, 0.0]), np.array([200.0, 0.0])
+    y1, y2 = np.array([100.0, 0.0]), np.array([100.0, 0.0])
+    learner.observe(a, y1, b, 0.0)
+    # a reward heard on b -> c: share 0.5 for it (delay 0) and 1 for a -> b (delay 1)
+    learner.observe(b, y2, c, 1.0)
+    cell_a, cell_b = learner.memory.cell(a), learner.memory.cell(b)
+    assert (learner.memory.evidence(cell_a), learner.memory.evidence(cell_b)) == (1.0, 0.5)
+    m = learner.observe(c, -y2, b, -1.0)  # a penalty on c -> b: 0.5 for it, 1 for b -> c
+    assert m.updates == ()  # penalties teach no target
+    assert learner.memory.evidence(cell_b) == 0.25  # 0.5 - 1 x 0.25
+    assert learner.memory.evidence(cell_a) == 1.0  # not credited: unchanged
+    assert learner.memory.target(cell_b).tolist() == [100.0, 0.0]
+    with pytest.raises(UwlInputError, match="penalty_erosion"):
+        LearnerConfig(penalty_erosion=-1.0)
+    assert "penalty_erosion" not in LearnerConfig().to_dict()
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(st.sampled_from([-1.0, 0.0, 1.0]), st.floats(-200, 200)),
+                min_size=1, max_size=20), st.floats(0.0, 3.0))
+def test_penalties_never_change_targets_and_credit_stays_in_range(
+        clicks: list[tuple[float, float]], erosion: float) -> None:
+    from movers import Mover
+
+    from uwl import Learner
+
+    cfg = LearnerConfig(binary_feedback=True, click_evidence=5.0, penalty_credit="none",
+                        penalty_erosion=erosion, credit_weights=(1.0, 1.0))
+    learner = Learner(Mover(), cfg, seed=0)
+    x = np.zeros(2)
+    for d, dx in clicks:
+        y = np.array([dx, 0.0])
+        cells = [tuple(int(v) for v in c) for c in learner.memory.cells()]
+        before = {c: learner.memory.target(c).tolist() for c in cells}
+        learner.observe(x, y, x + y, d)
+        if d < 0:  # a penalty changes no target
+            assert {c: learner.memory.target(c).tolist() for c in before} == before
+        x = x + y
+    for c in learner.memory.cells():
+        assert 0.0 <= learner.memory.evidence(tuple(int(v) for v in c)) <= 5.0
