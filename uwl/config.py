@@ -395,11 +395,9 @@ class LearnerConfig:
         a probe is rarely judged, and one that leaves the top step costs the walk more
         than it tells; and a dead band (``still_band=0.1``): in a taught cell a move
         under a tenth of a cell is not made, so a person's "good" for a settled robot
-        does not teach it to creep off the top; and penalties that teach no target but
-        erode the credit of the cells they are credited to (``penalty_erosion=1``), so
-        that where a person keeps calling the moves bad, as after a change of mind, the
-        next rewarding click teaches afresh. Not the default for ``binary_feedback``:
-        the thesis's rules 6-3 and 6-4 stay that.
+        does not teach it to creep off the top. For a person who clicks wrongly often,
+        add ``penalty_erosion=1`` (``docs/choices.md``). Not the default for
+        ``binary_feedback``: the thesis's rules 6-3 and 6-4 stay that.
 
         Parameters
         ----------
@@ -415,8 +413,7 @@ class LearnerConfig:
         """
         return cls(system=system, binary_feedback=True, credit_weights=credit_weights,
                    click_evidence=PEOPLE_EVIDENCE, penalty_credit="none",
-                   exploration=PEOPLE_EXPLORATION, still_band=PEOPLE_BAND,
-                   penalty_erosion=PEOPLE_EROSION)
+                   exploration=PEOPLE_EXPLORATION, still_band=PEOPLE_BAND)
 
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain JSON values.
@@ -464,8 +461,6 @@ PEOPLE_EVIDENCE = 5.0
 """``click_evidence`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
 PEOPLE_EXPLORATION = 0.15
 """``exploration`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
-PEOPLE_EROSION = 1.0
-"""``penalty_erosion`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
 PEOPLE_BAND = 0.1
 """``still_band`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109 (of 0.1 and
 0.25)."""
