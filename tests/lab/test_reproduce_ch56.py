@@ -241,11 +241,11 @@ def test_quick_labels_only_summaries_with_verdicts() -> None:
 
 
 def test_teachers_page_bounds_the_ratio_of_a_method_that_never_got_there() -> None:
-    from uwl.lab.docgen.teachers import _ratio
+    from uwl.lab.docgen.teachers import ratio_text
 
-    assert _ratio("tamer", 26.0, None, "walks", 40) == (
+    assert ratio_text("tamer", 26.0, None, "walks", 40) == (
         "tamer did not become competent on the median seed (uwl: 26 walks; it needs more "
         "than the 40 walks, so at least 1.54 times uwl's)")
-    assert _ratio("tamer", 20.0, 60.0, "clicks") == (
+    assert ratio_text("tamer", 20.0, 60.0, "clicks") == (
         "tamer needs 3.00 times uwl's clicks (60 against 20)")
-    assert _ratio("tamer", None, 60.0, "clicks").startswith("no ratio")
+    assert ratio_text("tamer", None, 60.0, "clicks").startswith("no ratio")

@@ -36,10 +36,27 @@ def _clicks(cell: dict[str, Any]) -> str:
     return _num(cell["clicks_to_competence"]["median"], 0)
 
 
-def _ratio(name: str, a: float | None, b: float | None, what: str,
-           budget: int | None = None) -> str:
-    """How many times uwl's ``a`` the method ``name`` needs (``b``), in words; where
-    ``name`` never got there within ``budget`` walks, the least ratio that implies."""
+def ratio_text(name: str, a: float | None, b: float | None, what: str,
+               budget: int | None = None) -> str:
+    """How many times uwl's ``a`` the method ``name`` needs (``b``), in words.
+
+    Parameters
+    ----------
+    name
+        The method compared with uwl.
+    a, b
+        uwl's and the method's median (walks or clicks); ``None`` where it never got there.
+    what
+        What ``a`` and ``b`` count.
+    budget
+        The walks a phase had: where ``name`` never got there, the least ratio that
+        implies (more than ``budget`` walks against uwl's ``a``).
+
+    Returns
+    -------
+    str
+        The sentence's end.
+    """
     if a is None:
         return "no ratio: uwl did not become competent on the median seed"
     if b is None:
@@ -142,13 +159,13 @@ def page(summary: dict[str, Any]) -> str:
         f"- At a 1% comment rate: median walks to competence {_walks(sparse['uwl'])} "
         "(target: by walk 20).",
         "- Clicks to competence (target: TAMER needs at least 3 times uwl's): "
-        + _ratio("TAMER", u["clicks_to_competence"]["median"],
+        + ratio_text("TAMER", u["clicks_to_competence"]["median"],
                  t["clicks_to_competence"]["median"], "clicks") + ".",
     ]
     ua = change["uwl"]["after"]["walks_to_competence_median"]
     for m in ("tamer", "coach"):
         lines.append(f"- Recovery after the change, {m} (target: at least twice uwl's walks): "
-                     + _ratio(m, ua, change[m]["after"]["walks_to_competence_median"],
+                     + ratio_text(m, ua, change[m]["after"]["walks_to_competence_median"],
                               "walks", summary["budget"]["walks"]) + ".")
     return "\n".join(lines) + "\n"
 
