@@ -32,7 +32,7 @@ from uwl.errors import UwlInputError
 from uwl.memory import Move, TrainingMemory
 from uwl.network import AxisNetworks
 from uwl.plant import Plant
-from uwl.probing import Prober
+from uwl.probing import Prober, below_best
 from uwl.scaling import InputScaling
 from uwl.selection import ContinuousSelection
 from uwl.teacher import Teacher
@@ -546,7 +546,7 @@ def _restore(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: Plant,
     prober.from_below = bool(meta.get("probe_from_below", False))  # before loss probes
     learner.level = float(meta.get("walk_level", 0.0))  # before hold_best: a new walk
     learner.best = float(meta.get("walk_best", 0.0))
-    learner.prober.below = 0 < learner.best and learner.level < learner.best - 1e-12
+    learner.prober.below = below_best(learner.level, learner.best)
     last = meta.get("walk_last")
     learner.walk_end = None if last is None else np.array(last, dtype=np.float64)
     walled = meta.get("probe_walled")  # a checkpoint from before wall probes holds none

@@ -32,7 +32,7 @@ from uwl.measurements import StepMeasurement
 from uwl.memory import Move, TrainingMemory, Update
 from uwl.network import AxisNetworks
 from uwl.plant import Plant
-from uwl.probing import Prober
+from uwl.probing import Prober, below_best
 from uwl.scaling import InputScaling
 from uwl.selection import ContinuousSelection
 from uwl.teacher import Teacher
@@ -366,8 +366,7 @@ class Learner:
         self.level += d
         self.best = max(self.best, self.level)
         self.walk_end = x_next.copy()
-        # below a best above where the walk began: it gained reward, then lost some
-        self.prober.below = self.best > 0 and self.level < self.best - 1e-12
+        self.prober.below = below_best(self.level, self.best)
 
     def _extend_path(self, move: Move, d: float) -> None:
         path = self.path

@@ -31,6 +31,25 @@ EXCURSION_GROWTH = 4
 """The longest excursion, as a multiple of ``probe_steps`` (``excursion_growth``)."""
 
 
+def below_best(level: float, best: float) -> bool:
+    """Whether a walk at reward ``level`` is below a ``best`` above where it began: it
+    gained reward, then lost some (``loss_probe``).
+
+    Parameters
+    ----------
+    level
+        The walk's reward so far, ``R(x) - R(x_0)``.
+    best
+        The most of ``level`` the walk has reached.
+
+    Returns
+    -------
+    bool
+        ``best > 0`` and ``level`` below it.
+    """
+    return best > 0 and level < best - 1e-12
+
+
 class Prober:
     """The quiet counter, the probe turn, the per-cell back-off and the probe move.
 
