@@ -24,7 +24,7 @@ def test_the_protocol_reports_every_run_and_the_page_every_target(tmp_path: Path
                                  show_progress=False))
     assert again["table"] == summary["table"]
     text = page(summary)
-    assert text.count("| met |") + text.count("| missed |") == 9
+    assert text.count("| met |") + text.count("| missed |") == 10
     (out / "summary.json").write_text(json.dumps(summary))
     docs = tmp_path / "docs"
     assert write_page(out, docs).read_text() == text

@@ -63,7 +63,7 @@ def draw(summary: dict[str, Any], path: Path) -> Path:
     left.set_ylabel("success over walks 2-40, per seed")
     left.set_ylim(-0.05, 1.05)
     left.axhline(summary["targets"]["preferences_p10"], color="grey", lw=0.8, ls="--")
-    for name in ("one-peak/AR", "corridor/AR"):
+    for name in ("one-peak/AR", "corridor/AR", "corridor-lower/AR"):
         per = [v for v in table[name]["regret"]["per_seed"] if v is not None]
         right.plot(sorted(per), marker="o", ms=3, label=name)
     right.axhline(summary["targets"]["regret_ratio"], color="grey", lw=0.8, ls="--",
@@ -96,7 +96,7 @@ def page(summary: dict[str, Any]) -> str:
     """
     t, table, prefs = summary["targets"], summary["table"], summary["preferences"]
     budget, seeds = summary["budget"], summary["seeds"]
-    ar, cor = table["one-peak/AR"], table["corridor/AR"]
+    ar, cor, low = table["one-peak/AR"], table["corridor/AR"], table["corridor-lower/AR"]
     no_h = table["one-peak/AR-no-h"]
     n = len(seeds)
     checks = [
@@ -113,6 +113,8 @@ def page(summary: dict[str, Any]) -> str:
          f"{n} of {n}", ar["competent_by"] == n),
         ("seeds competent by walk 5, corridor upper half", f"{cor['competent_by']} of {n}",
          f"{n} of {n}", cor["competent_by"] == n),
+        ("seeds competent by walk 5, corridor lower half", f"{low['competent_by']} of {n}",
+         f"{n} of {n}", low["competent_by"] == n),
         ("random preferences: median success over walks 2-40",
          _num(prefs["success"]["median"]), f">= {t['preferences_median']}",
          prefs["success"]["median"] >= t["preferences_median"]),
@@ -139,7 +141,10 @@ def page(summary: dict[str, Any]) -> str:
         "why). Every run: "
         f"{budget['walks']} walks of {budget['steps']} steps, the first "
         f"{budget['slope_starts']} from the reward slope, success when the top reward step "
-        f"is held for the last {budget['hold']} steps; seeds {seeds[0]}-{seeds[-1]}. The "
+        f"is held for the last {budget['hold']} steps; seeds {seeds[0]}-{seeds[-1]}. Each "
+        "half of the corridor (`corridor`, `corridor-lower`) is learnt by a fresh learner; "
+        "the thesis's sequence, the upper half's walks and then the lower's, is "
+        "`ch6-corridor-ar` on the [reproduction](reproduction.md) page. The "
         "method was chosen on seeds 0-19, on the corridor's seeds 0-4 and on preferences "
         "drawn from other seeds; but the wall and growing excursions were looked for "
         "because of one seed of this set (1019) on an earlier version of this page, so "
@@ -177,13 +182,15 @@ def page(summary: dict[str, Any]) -> str:
         "## The reactive thread",
         "",
     ]
-    a, aa = table["one-peak/A"], table["corridor/A"]
+    a, aa, la = table["one-peak/A"], table["corridor/A"], table["corridor-lower/A"]
     lines += [
         f"System A-R against System A, same seeds and starts: on one-peak, regret "
         f"{_num(ar['regret']['ratio'])}x the oracle's against {_num(a['regret']['ratio'])}x, "
         f"lowest success {_num(ar['success']['min'])} against {_num(a['success']['min'])}; "
         f"on the corridor's upper half {_num(cor['regret']['ratio'])}x against "
-        f"{_num(aa['regret']['ratio'])}x.",
+        f"{_num(aa['regret']['ratio'])}x; on its lower half {_num(low['regret']['ratio'])}x "
+        f"against {_num(la['regret']['ratio'])}x, competent by walk 5 on "
+        f"{low['competent_by']} and {la['competent_by']} of {n} seeds.",
         "",
         "## How it was measured",
         "",

@@ -8,8 +8,8 @@ median alone, on the social positioning plant:
   System A-R, System A, and System A-R on the same plant without its inverse model
   (``has_inverse = False``: rule 8-6 and the reverse-move rule 8-7 only); the oracle
   (:class:`uwl.baselines.Oracle`) walks the same starts;
-- the corridor's upper half (``corridor``, y >= 0): the same walks with A-R, A and the
-  oracle;
+- the corridor's upper half (``corridor``, y >= 0) and its lower half
+  (``corridor-lower``): the same walks with A-R, A and the oracle;
 - random single-peak preferences, drawn by :func:`plants.preference.random_single_peak`
   from ``preference_seed``, one learner seed each.
 
@@ -53,8 +53,11 @@ REGRET_FROM = 6
 TARGETS = {"regret_ratio": 2.0, "worst_regret_ratio": 4.0, "competent_by": 5,
            "preferences_median": 0.95, "preferences_p10": 0.85, "no_h_median": 0.9}
 """The targets the page checks, set before the runs."""
-RUNS = ("one-peak/AR", "one-peak/A", "one-peak/AR-no-h", "corridor/AR", "corridor/A")
+RUNS = ("one-peak/AR", "one-peak/A", "one-peak/AR-no-h", "corridor/AR", "corridor/A",
+        "corridor-lower/AR", "corridor-lower/A")
 """The learner runs of each seed: preference / system."""
+PREFERENCES = tuple(dict.fromkeys(run.split("/")[0] for run in RUNS))
+"""The built-in preferences the runs learn, each walked by the oracle too."""
 
 
 class WithoutInverse(SocialPositioning):
@@ -109,13 +112,13 @@ def run_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
     """One seed: every run of :data:`RUNS` and the oracles."""
     folder = seed_dir(out, seed)
     key = {"protocol": "every-seed", "config": LearnerConfig.with_hindsight().to_dict(),
-           "budget": budget.to_json(), "seed": seed}
+           "budget": budget.to_json(), "seed": seed, "runs": list(RUNS)}
     hit = cached_seed(folder, key)
     if hit is not None:
         return hit
     start = cpu_seconds()
     metrics: dict[str, Any] = {}
-    for pref in ("one-peak", "corridor"):
+    for pref in PREFERENCES:
         metrics[f"{pref}/oracle"] = _walks(Oracle(_plant(pref)), _plant(pref), budget, seed)
     for run in RUNS:
         pref, system = run.split("/")
