@@ -87,6 +87,13 @@ class LearnerConfig:
     being called bad, as where a person has changed their mind, is then taught afresh by
     the next rewarding click, while a rare wrong penalty only makes the cell a little more
     ready to change. 0 leaves the credit to rewarding clicks alone. Not in the thesis."""
+    penalty_doubt: bool = False
+    """With ``penalty_erosion``, a cell whose credit a penalising click spends is doubted:
+    its target becomes ``h(x̂, 0)``, the control that keeps the state
+    (:meth:`uwl.memory.TrainingMemory.doubt`). Where a person has changed their mind, the
+    robot then stops doing what keeps being called bad and waits there for a probe, whose
+    approved move the next rewarding click stores, in place of going on towards what the
+    person wanted before. Needs ``h``; without it the target stays. Not in the thesis."""
     credit_move: CreditMove = "applied"
     """The control a move that gained (rule 8-6) or was clicked for (rule 6-3, and the
     moves late clicks are credited to) is stored as. ``"applied"``: the control ``y``
@@ -270,6 +277,10 @@ class LearnerConfig:
         if not (math.isfinite(self.penalty_erosion) and self.penalty_erosion >= 0):
             raise UwlInputError("penalty_erosion must be a number >= 0, got "
                                 f"{self.penalty_erosion}")
+        if self.penalty_doubt and not (self.penalty_erosion > 0 and self.click_evidence > 0):
+            raise UwlInputError("penalty_doubt needs penalty_erosion > 0 and "
+                                f"click_evidence > 0, got {self.penalty_erosion} and "
+                                f"{self.click_evidence}")
         if not 0 <= self.still_band < 1:
             raise UwlInputError(f"still_band must be in [0, 1), got {self.still_band}")
         if not 0 < self.probe_shrink <= 1:
@@ -395,9 +406,12 @@ class LearnerConfig:
         a probe is rarely judged, and one that leaves the top step costs the walk more
         than it tells; and a dead band (``still_band=0.1``): in a taught cell a move
         under a tenth of a cell is not made, so a person's "good" for a settled robot
-        does not teach it to creep off the top. For a person who clicks wrongly often,
-        add ``penalty_erosion=1`` (``docs/choices.md``). Not the default for
-        ``binary_feedback``: the thesis's rules 6-3 and 6-4 stay that.
+        does not teach it to creep off the top; and penalties that doubt
+        (``penalty_erosion=1``, ``penalty_doubt=True``): a penalty takes its share from
+        the credit of the cells it is credited to, and a cell whose credit runs out keeps
+        the state until a probe there is praised, so that a person who has changed their
+        mind is heard. Not the default for ``binary_feedback``: the thesis's rules 6-3
+        and 6-4 stay that.
 
         Parameters
         ----------
@@ -413,7 +427,8 @@ class LearnerConfig:
         """
         return cls(system=system, binary_feedback=True, credit_weights=credit_weights,
                    click_evidence=PEOPLE_EVIDENCE, penalty_credit="none",
-                   exploration=PEOPLE_EXPLORATION, still_band=PEOPLE_BAND)
+                   exploration=PEOPLE_EXPLORATION, still_band=PEOPLE_BAND,
+                   penalty_erosion=PEOPLE_EROSION, penalty_doubt=True)
 
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain JSON values.
@@ -461,6 +476,10 @@ PEOPLE_EVIDENCE = 5.0
 """``click_evidence`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
 PEOPLE_EXPLORATION = 0.15
 """``exploration`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
+PEOPLE_EROSION = 1.0
+"""``penalty_erosion`` of :meth:`LearnerConfig.for_people`, with ``penalty_doubt``: a
+penalty spends as much credit as a rewarding click gives; chosen on seeds 100-129 (of 1
+and 5)."""
 PEOPLE_BAND = 0.1
 """``still_band`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109 (of 0.1 and
 0.25)."""
@@ -471,7 +490,7 @@ SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_s
 """The fields of :mod:`uwl.selection` and the later opt-in fields of probing and the
 memory, left out of :meth:`LearnerConfig.to_dict` at their defaults."""
 CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit", "credit_move",
-                                  "penalty_erosion")
+                                  "penalty_erosion", "penalty_doubt")
 """The fields of :mod:`uwl.credit` and ``credit_move``, left out of
 :meth:`LearnerConfig.to_dict` at their defaults."""
 OMITTED_AT_DEFAULT: tuple[str, ...] = SELECTION_FIELDS + CREDIT_FIELDS

@@ -96,6 +96,8 @@ class Learner:
         """The walk's last moves with their ΔR, oldest first, for ``hindsight``."""
         self._use_h = plant.has_inverse and cfg.secondary_rule
         self._reverse = not plant.has_inverse and cfg.secondary_rule and cfg.reverse_undo
+        # doubt asks h for the control that keeps a state: without h a target stays
+        self._doubt = cfg.penalty_doubt and plant.has_inverse
         # hindsight moves the state straight to a state seen steps later: only a plant with
         # a control for every state axis can be asked that (not a second-order one)
         self._hindsight_on = plant.has_inverse and plant.m >= plant.n and cfg.hindsight > 0
@@ -421,13 +423,20 @@ class Learner:
         # all first: a refused one leaves the memory as it was
         targets = [undo if mv is move else self._undo(mv.x, mv.y, mv.x_next)
                    for _, mv in credited] if undo is not None else []
-        for cell, amount in eroded:
-            mem.erode(cell, amount)
+        doubts = [mem.centre(cell) for cell, _ in eroded] if self._doubt else []
+        holds = [np.clip(as_vector("h(x, dx)", self.plant.h(c, np.zeros_like(c)), self._m),
+                         -self._limit, self._limit) for c in doubts]
+        updates: list[Update] = []
+        for i, (cell, amount) in enumerate(eroded):
+            if mem.erode(cell, amount) <= 0 and holds:
+                up = mem.doubt(k, cell, holds[i])
+                if up is not None:
+                    updates.append(up)
         if undo is None or not credited:
-            return []
-        return [mem.binary_penalty(k, mv.x_next, target, share=share, evidence=cap)
-                for (share, mv), target in zip(credited, targets, strict=True)
-                if target is not None]
+            return updates
+        return updates + [mem.binary_penalty(k, mv.x_next, target, share=share, evidence=cap)
+                          for (share, mv), target in zip(credited, targets, strict=True)
+                          if target is not None]
 
     def _reaches(self, x: FloatArray, y: FloatArray, steps: int, goal: FloatArray) -> bool:
         """Whether ``steps`` steps of ``y`` from ``x`` end in ``goal``'s cell's reach by the

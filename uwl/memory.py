@@ -28,8 +28,9 @@ from uwl.credit import evidence_step
 from uwl.errors import UwlInputError
 from uwl.scaling import InputScaling
 
-Rule = Literal["8-6", "8-7", "6-3", "6-4", "hindsight", "advantage", "hold"]
-RULES: tuple[Rule, ...] = ("8-6", "8-7", "6-3", "6-4", "hindsight", "advantage", "hold")
+Rule = Literal["8-6", "8-7", "6-3", "6-4", "hindsight", "advantage", "hold", "doubt"]
+RULES: tuple[Rule, ...] = ("8-6", "8-7", "6-3", "6-4", "hindsight", "advantage", "hold",
+                          "doubt")
 UPDATE_LOG = 10_000
 """How many of its latest changes a memory keeps in :attr:`TrainingMemory.updates` unless
 told otherwise: about 4 MiB of records (some 400 bytes each)."""
@@ -45,7 +46,8 @@ class Update:
     """The cell ``x̂`` whose target changed."""
     rule: Rule
     """The rule that changed it: 8-6, 8-7, 6-3, 6-4, ``"hindsight"``
-    (:meth:`TrainingMemory.hindsight`) or ``"advantage"`` (:mod:`uwl.selection`)."""
+    (:meth:`TrainingMemory.hindsight`), ``"advantage"`` (:mod:`uwl.selection`), ``"hold"``
+    (:meth:`TrainingMemory.hold`) or ``"doubt"`` (:meth:`TrainingMemory.doubt`)."""
     old_target: tuple[float, ...] | None
     """The target before, ``None`` for a cell that held nothing."""
     new_target: tuple[float, ...]
@@ -486,6 +488,33 @@ class TrainingMemory:
             return 0.0
         self._evidence[i] = max(0.0, float(self._evidence[i]) - float(amount))
         return float(self._evidence[i])
+
+    def doubt(self, step: int, cell: tuple[int, ...], target: FloatArray) -> Update | None:
+        """Write ``target``, the control that keeps the state, into a cell whose credit
+        ``W(x̂)`` penalties have spent (:meth:`erode`), with gain 0 and no credit.
+
+        The learner calls it with ``LearnerConfig.penalty_doubt``: a target whose moves
+        kept being called bad stops being followed, so the robot waits there for a probe,
+        and the next rewarding click sets the target afresh. Not in the thesis.
+
+        Parameters
+        ----------
+        step
+            The step ``k``.
+        cell
+            The cell ``x̂``.
+        target
+            ``h(x̂, 0)``, shape ``(m,)``.
+
+        Returns
+        -------
+        Update or None
+            The change; ``None`` where the cell holds nothing or still has credit.
+        """
+        i = self._index.get(cell)
+        if i is None or self._evidence[i] > 0:
+            return None
+        return self._write(step, cell, "doubt", target, 0.0)
 
     def _click(self, step: int, cell: tuple[int, ...], rule: Rule, target: FloatArray,
                share: float, evidence: float) -> Update:

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from uwl import UwlInputError
+from uwl import Learner, UwlInputError
 from uwl.config import LearnerConfig
 from uwl.credit import evidence_step, penalised
 from uwl.memory import TrainingMemory
@@ -129,8 +129,8 @@ def test_config_checks_and_leaves_the_defaults_out() -> None:
 def test_for_people_weighs_clicks_and_leaves_the_thesis_rule_the_default() -> None:
     cfg = LearnerConfig.for_people((0.5, 1.0, 1.0, 0.5))
     assert (cfg.binary_feedback, cfg.credit_weights, cfg.click_evidence,
-            cfg.penalty_credit, cfg.exploration) == \
-        (True, (0.5, 1.0, 1.0, 0.5), 5.0, "none", 0.15)
+            cfg.penalty_credit, cfg.exploration, cfg.penalty_erosion, cfg.penalty_doubt) == \
+        (True, (0.5, 1.0, 1.0, 0.5), 5.0, "none", 0.15, 1.0, True)
     plain = LearnerConfig(binary_feedback=True)
     assert (plain.click_evidence, plain.penalty_credit) == (0.0, "window")
     assert LearnerConfig.faithful().click_evidence == 0.0
@@ -202,3 +202,63 @@ def test_penalties_never_change_targets_and_credit_stays_in_range(
         x = x + y
     for c in learner.memory.cells():
         assert 0.0 <= learner.memory.evidence(tuple(int(v) for v in c)) <= 5.0
+
+
+def doubting(inverse: bool = True) -> Learner:
+    from movers import Mover
+
+    cfg = LearnerConfig(binary_feedback=True, click_evidence=5.0, penalty_credit="none",
+                        penalty_erosion=1.0, penalty_doubt=True, credit_weights=(0.5, 1.0))
+    return Learner(Mover(inverse), cfg, seed=0)
+
+
+def test_a_penalty_that_spends_a_cells_credit_makes_it_keep_the_state() -> None:
+    learner = doubting()
+    a, b, c = np.array([0.0, 0.0]), np.array([100.0, 0.0]), np.array([200.0, 0.0])
+    y = np.array([100.0, 0.0])
+    learner.observe(a, y, b, 0.0)
+    learner.observe(b, y, c, 1.0)  # W: 1 for a's cell (delay 1), 0.5 for b's (delay 0)
+    cell_a, cell_b = learner.memory.cell(a), learner.memory.cell(b)
+    # a penalty on c -> b: b -> c gets share 1, so b's 0.5 goes; c -> b's cell holds nothing
+    m = learner.observe(c, -y, b, -1.0)
+    assert [(u.rule, u.cell, u.new_target, u.gain) for u in m.updates] == [
+        ("doubt", cell_b, (0.0, 0.0), 0.0)]  # h(x, 0) = 0 on the Mover
+    assert learner.memory.evidence(cell_b) == 0.0
+    assert learner.memory.target(cell_a).tolist() == [100.0, 0.0]  # not credited
+    # with no credit left, the next rewarding click sets b's target outright
+    up = np.array([0.0, 60.0])
+    learner.observe(b, up, b + up, 1.0)
+    assert learner.memory.target(cell_b).tolist() == [0.0, 60.0]
+
+
+def test_without_h_a_spent_cell_keeps_its_target() -> None:
+    learner = doubting(inverse=False)
+    a, b, c = np.array([0.0, 0.0]), np.array([100.0, 0.0]), np.array([200.0, 0.0])
+    y = np.array([100.0, 0.0])
+    learner.observe(a, y, b, 0.0)
+    learner.observe(b, y, c, 1.0)
+    m = learner.observe(c, -y, b, -1.0)
+    assert m.updates == ()
+    assert learner.memory.evidence(learner.memory.cell(b)) == 0.0
+    assert learner.memory.target(learner.memory.cell(b)).tolist() == [100.0, 0.0]
+
+
+def test_doubt_writes_only_a_spent_cell() -> None:
+    mem = small_memory()
+    x = np.array([12.0, 37.0])
+    assert mem.doubt(0, (1, 3), np.zeros(2)) is None  # holds nothing
+    mem.binary_reward(0, x, np.array([4.0, -2.0]), evidence=5.0)
+    assert mem.doubt(1, (1, 3), np.zeros(2)) is None  # W = 1 left
+    assert mem.erode((1, 3), 1.0) == 0.0
+    up = mem.doubt(2, (1, 3), np.array([1.0, 1.0]))
+    assert up is not None and (up.rule, up.old_target, up.new_target) == (
+        "doubt", (4.0, -2.0), (1.0, 1.0))
+    assert mem.gain((1, 3)) == 0.0 and mem.evidence((1, 3)) == 0.0
+
+
+def test_doubt_needs_erosion_and_evidence() -> None:
+    for bad in ({"penalty_erosion": 0.0, "click_evidence": 5.0},
+                {"penalty_erosion": 1.0, "click_evidence": 0.0}):
+        with pytest.raises(UwlInputError, match="penalty_doubt needs"):
+            LearnerConfig(penalty_doubt=True, **bad)  # type: ignore[arg-type]
+    assert "penalty_doubt" not in LearnerConfig().to_dict()

@@ -98,7 +98,10 @@ def page(summary: dict[str, Any]) -> str:
         "person's delays, each weighted by its chance (`ReactionDelay.weights`), each "
         "cell's target the credit-weighted mean of the moves clicked for there, rewarding "
         "clicks alone taught, probes of 0.15 K (`uwl.credit`), and a dead band: in a "
-        "taught cell a move under a tenth of a cell is not made (`still_band`); "
+        "taught cell a move under a tenth of a cell is not made (`still_band`), and "
+        "penalties that doubt: each takes its share from the credit of the cells it is "
+        "credited to, and a cell whose credit runs out keeps the state until a probe "
+        "there is praised (`penalty_erosion`, `penalty_doubt`); "
         "`uwl-thesis` credits the "
         "move the click is heard on (rules 6-3, 6-4 as written). Each cell: success over "
         "walks 2-40, median "
@@ -109,9 +112,10 @@ def page(summary: dict[str, Any]) -> str:
         "",
         "The settings were chosen on seeds this page does not report: uwl's (the credit "
         "over the delays' chances, the evidence cap of 5, rewards alone, probes of "
-        "0.15 K) on seeds 100 to 109 with the person of the second row "
-        "(`docs/choices.md`), TAMER's and COACH's (a feature grid of 30 centres per axis, "
-        "actions of 0.2 K) on seeds 100 to 104.",
+        "0.15 K, the band) on seeds 100 to 109 with the person of the second row, the "
+        "doubting penalties on seeds 100 to 129 with all of the people and the change of "
+        "preference (`docs/choices.md`), TAMER's and COACH's (a feature grid of 30 "
+        "centres per axis, actions of 0.2 K) on seeds 100 to 104.",
         "",
         f"Produced by `uwl reproduce teachers --seeds {len(seeds)} --out RUN` and "
         "`python -m uwl.lab.docgen.teachers RUN docs/teachers.md`"

@@ -14,7 +14,8 @@ The methods:
 - ``uwl``: System A-R with clicks, :meth:`uwl.config.LearnerConfig.for_people`: credit
   for late clicks over the person's delays, each weighted by its chance
   (:meth:`uwl.people.ReactionDelay.weights`), evidence per cell, rewards alone taught,
-  half-size probes (:mod:`uwl.credit`);
+  half-size probes (:mod:`uwl.credit`), a dead band in taught cells and penalties that
+  doubt a cell whose credit they spend;
 - ``uwl-thesis``: the same with the thesis's rule, the click credited to the move it is
   heard on;
 - ``tamer``: :class:`uwl.baselines.Tamer`, its credit weighted by the delay's chances;
