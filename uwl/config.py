@@ -207,6 +207,14 @@ class LearnerConfig:
     walk that crept off a flat top is then one probe from it, where the back-off earned
     on the top itself would leave it a reward step below for the rest of the walk. Not in
     the thesis."""
+    excursion_after: int = 0
+    """With ``probe_steps > 1``, a probe from a block whose probe rounds found nothing this
+    many times is an excursion too, even once the walk has gained reward: a plateau one
+    reward step below a top and wider than a probe is crossed, where single probes would
+    back the block off until its wait outlasts a walk and it is never probed again. 0:
+    excursions only while the walk has gained nothing. Measured and not in
+    :meth:`with_hindsight`: on a top that is itself a plateau an excursion crosses it and
+    falls off (``docs/choices.md``). Not in the thesis."""
     excursion_growth: bool = False
     """An excursion (``probe_steps > 1``) is held for one more ``probe_steps`` for each
     probe round that found nothing in its block, up to four times ``probe_steps``: a flat
@@ -274,6 +282,10 @@ class LearnerConfig:
             raise UwlInputError(f"hidden must be at least 1, got {self.hidden}")
         if self.probe_steps < 1:
             raise UwlInputError(f"probe_steps must be >= 1, got {self.probe_steps}")
+        if isinstance(self.excursion_after, bool) or not (
+                isinstance(self.excursion_after, int) and self.excursion_after >= 0):
+            raise UwlInputError("excursion_after must be a whole number of probe rounds >= 0, "
+                                f"got {self.excursion_after!r}")
         if not (math.isfinite(self.penalty_erosion) and self.penalty_erosion >= 0):
             raise UwlInputError("penalty_erosion must be a number >= 0, got "
                                 f"{self.penalty_erosion}")
@@ -486,7 +498,8 @@ PEOPLE_BAND = 0.1
 SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_share",
                                      "advantage_ceiling", "advantage_undo", "dither",
                                      "dither_when", "wall_probe", "excursion_growth",
-                                     "hold_best", "target_limit", "loss_probe", "still_band")
+                                     "excursion_after", "hold_best", "target_limit",
+                                     "loss_probe", "still_band")
 """The fields of :mod:`uwl.selection` and the later opt-in fields of probing and the
 memory, left out of :meth:`LearnerConfig.to_dict` at their defaults."""
 CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit", "credit_move",

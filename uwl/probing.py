@@ -166,7 +166,11 @@ class Prober:
             move = self.probe(y, self.shrink(cell))
             # not for clicks: a person is silent on most steps, so silence does not say
             # that the reward is flat, and an excursion would leave what was taught
-            if self.config.probe_steps > 1 and self.lost and not self.config.binary_feedback:
+            after = self.config.excursion_after
+            # or from a plateau where single probes keep finding nothing: cross it
+            far = after > 0 and self.fails.get(self.block(cell), 0) >= after
+            if (self.config.probe_steps > 1 and (self.lost or far)
+                    and not self.config.binary_feedback):
                 self.held, self.remaining = move.copy(), self.excursion(cell) - 1
                 self.origin = cell
             return move

@@ -161,3 +161,38 @@ def test_no_excursion_once_the_walk_has_gained() -> None:
     p.feedback(0.0)
     assert p.move((1, 1), np.zeros(2)).tolist() == [100.0, 0.0]
     assert p.held is None  # a one-step probe: the walk is near what it gained
+
+
+def test_a_block_that_keeps_finding_nothing_gets_excursions_again() -> None:
+    # excursion_after=2: single probes while the block has failed fewer than 2 rounds
+    cfg = LearnerConfig(exploration=0.2, exploration_after=1, probe_steps=3, probe_block=1,
+                        excursion_after=2, exploration_backoff=1.0)
+    p = Prober(cfg, np.array([500.0, 500.0]), np.random.default_rng(0))
+    p.feedback(0.1)  # the walk has gained: no longer lost
+    p.feedback(0.0)
+    y = np.zeros(2)
+    probes = []
+    for _ in range(8):  # two rounds of four axis probes, each a single step
+        probes.append(p.move((1, 1), y).tolist())
+        assert p.held is None
+        p.feedback(0.0)
+        p.feedback(0.0)  # the quiet wait (1 step) before the next probe
+    assert probes[:4] == [[100.0, 0.0], [-100.0, 0.0], [0.0, 100.0], [0.0, -100.0]]
+    assert p.fails == {(1, 1): 2}
+    # the third round's probes are excursions of probe_steps moves
+    moves = []
+    for _ in range(3):
+        moves.append(p.move((1, 1), y).tolist())
+        p.feedback(0.0)
+    assert moves == [[100.0, 0.0]] * 3 and p.held is None
+    # elsewhere the walk's single probes go on
+    p.feedback(0.0)
+    assert p.move((5, 5), y).tolist() == [-100.0, 0.0] and p.held is None
+
+
+def test_excursion_after_is_a_whole_number_of_rounds() -> None:
+    for bad in (-1, 1.5, True):
+        with pytest.raises(UwlInputError, match="excursion_after"):
+            LearnerConfig(excursion_after=bad)  # type: ignore[arg-type]
+    assert "excursion_after" not in LearnerConfig().to_dict()
+    assert LearnerConfig.with_hindsight().excursion_after == 0
