@@ -207,6 +207,14 @@ class LearnerConfig:
     walk that crept off a flat top is then one probe from it, where the back-off earned
     on the top itself would leave it a reward step below for the rest of the walk. Not in
     the thesis."""
+    probe_growth: int = 0
+    """Once a block's probe rounds have found nothing this many times (and the walk has
+    gained reward), each further round's probes are twice as large as the last, up to K:
+    a plateau one reward step below a top and wider than a probe is left by a larger
+    step, where probes of one size would back the block off until its wait outlasts a
+    walk and it is never probed again. From a top such a probe falls off in one step and
+    is undone, as a smaller one is. 0: probes keep their size. Measured and not in
+    :meth:`with_hindsight` (``docs/choices.md``). Not in the thesis."""
     excursion_after: int = 0
     """With ``probe_steps > 1``, a probe from a block whose probe rounds found nothing this
     many times is an excursion too, even once the walk has gained reward: a plateau one
@@ -282,6 +290,10 @@ class LearnerConfig:
             raise UwlInputError(f"hidden must be at least 1, got {self.hidden}")
         if self.probe_steps < 1:
             raise UwlInputError(f"probe_steps must be >= 1, got {self.probe_steps}")
+        if isinstance(self.probe_growth, bool) or not (
+                isinstance(self.probe_growth, int) and self.probe_growth >= 0):
+            raise UwlInputError("probe_growth must be a whole number of probe rounds >= 0, "
+                                f"got {self.probe_growth!r}")
         if isinstance(self.excursion_after, bool) or not (
                 isinstance(self.excursion_after, int) and self.excursion_after >= 0):
             raise UwlInputError("excursion_after must be a whole number of probe rounds >= 0, "
@@ -498,7 +510,8 @@ PEOPLE_BAND = 0.1
 SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_share",
                                      "advantage_ceiling", "advantage_undo", "dither",
                                      "dither_when", "wall_probe", "excursion_growth",
-                                     "excursion_after", "hold_best", "target_limit",
+                                     "excursion_after", "probe_growth", "hold_best",
+                                     "target_limit",
                                      "loss_probe", "still_band")
 """The fields of :mod:`uwl.selection` and the later opt-in fields of probing and the
 memory, left out of :meth:`LearnerConfig.to_dict` at their defaults."""

@@ -195,11 +195,17 @@ class Prober:
             ``probe_shrink`` to the power of the probe rounds that found nothing better in
             the cell's block, once the walk has gained reward (a top smaller than a probe
             is then found by ever smaller probes, and a probe from a top stays on it); 1
-            while the walk has gained none, so that a flat area is crossed at full size.
+            while the walk has gained none, so that a flat area is crossed at full size;
+            with ``probe_growth``, from that many rounds on, 2, 4, ... times it, at most
+            the whole of K.
         """
         if self.lost:
             return 1.0
-        return float(self.config.probe_shrink ** self.fails.get(self.block(cell), 0))
+        fails = self.fails.get(self.block(cell), 0)
+        grow = self.config.probe_growth
+        if grow > 0 and fails >= grow:  # a plateau wider than a probe: a larger step
+            return float(min(2.0 ** (fails - grow + 1), 1.0 / self.config.exploration))
+        return float(self.config.probe_shrink ** fails)
 
     def probe(self, y: FloatArray, scale: float = 1.0) -> FloatArray:
         """The probe: in place of (``"axes"``) or around (``"random"``) the output ``y``.

@@ -196,3 +196,24 @@ def test_excursion_after_is_a_whole_number_of_rounds() -> None:
             LearnerConfig(excursion_after=bad)  # type: ignore[arg-type]
     assert "excursion_after" not in LearnerConfig().to_dict()
     assert LearnerConfig.with_hindsight().excursion_after == 0
+
+
+def test_probes_double_where_rounds_keep_finding_nothing() -> None:
+    cfg = LearnerConfig(exploration=0.2, probe_growth=2, probe_shrink=0.5)
+    p = Prober(cfg, np.array([500.0, 500.0]), np.random.default_rng(0))
+    assert p.shrink((1, 1)) == 1.0  # the walk has gained nothing: full size
+    p.lost = False
+    got = []
+    for fails in range(6):
+        p.fails[(0, 0)] = fails
+        got.append(p.shrink((0, 0)))
+    # shrinking by 0.5 for rounds 0, 1; then 2, 4 and at most 1 / 0.2 = 5 times the probe
+    assert got == [1.0, 0.5, 2.0, 4.0, 5.0, 5.0]
+    p.fails[(0, 0)] = 3
+    p.turn = 2  # +y
+    assert p.probe(np.zeros(2), p.shrink((0, 0))).tolist() == [0.0, 400.0]
+    for bad in (-1, 2.5, False):
+        with pytest.raises(UwlInputError, match="probe_growth"):
+            LearnerConfig(probe_growth=bad)  # type: ignore[arg-type]
+    assert "probe_growth" not in LearnerConfig().to_dict()
+    assert LearnerConfig.with_hindsight().probe_growth == 0
