@@ -178,9 +178,13 @@ class Learner:
         move = as_vector("g(y, x)", self.plant.g(y, x), self.plant.n)
         if (np.all(np.abs(move) < band * self.memory.width)
                 and self.memory.target(self.memory.cell(x)) is not None):
-            still = as_vector("h(x, dx)", self.plant.h(x, np.zeros_like(x)), self._m)
-            return np.clip(still, -self._limit, self._limit)
+            return self._keep(x)
         return y
+
+    def _keep(self, x: FloatArray) -> FloatArray:
+        """``h(x, 0)``, the control that keeps the state at ``x``, clipped to the limits."""
+        still = as_vector("h(x, dx)", self.plant.h(x, np.zeros_like(x)), self._m)
+        return np.clip(still, -self._limit, self._limit)
 
     def begin_walk(self) -> None:
         """Start a new walk (an episode): the quiet spell and the walk's path end here.
@@ -359,8 +363,7 @@ class Learner:
         """``h(x, 0)`` where a move from the walk's best reward lost some, else ``None``."""
         if d >= 0 or self.best <= 0 or self.level < self.best - 1e-12:
             return None
-        target = as_vector("h(x, dx)", self.plant.h(x, np.zeros_like(x)), self._m)
-        return np.clip(target, -self._limit, self._limit)
+        return self._keep(x)
 
     def _climb(self, x_next: FloatArray, d: float, goes_on: bool) -> None:
         if not goes_on:
@@ -423,15 +426,13 @@ class Learner:
         # all first: a refused one leaves the memory as it was
         targets = [undo if mv is move else self._undo(mv.x, mv.y, mv.x_next)
                    for _, mv in credited] if undo is not None else []
-        doubts = [mem.centre(cell) for cell, _ in eroded] if self._doubt else []
-        holds = [np.clip(as_vector("h(x, dx)", self.plant.h(c, np.zeros_like(c)), self._m),
-                         -self._limit, self._limit) for c in doubts]
+        keeps = [self._keep(mem.centre(cell)) for cell, _ in eroded] if self._doubt else []
         updates: list[Update] = []
         for i, (cell, amount) in enumerate(eroded):
-            if mem.erode(cell, amount) <= 0 and holds:
-                up = mem.doubt(k, cell, holds[i])
-                if up is not None:
-                    updates.append(up)
+            spent = mem.erode(cell, amount) <= 0
+            up = mem.doubt(k, cell, keeps[i]) if spent and keeps else None
+            if up is not None:
+                updates.append(up)
         if undo is None or not credited:
             return updates
         return updates + [mem.binary_penalty(k, mv.x_next, target, share=share, evidence=cap)
