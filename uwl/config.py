@@ -94,6 +94,12 @@ class LearnerConfig:
     robot then stops doing what keeps being called bad and waits there for a probe, whose
     approved move the next rewarding click stores, in place of going on towards what the
     person wanted before. Needs ``h``; without it the target stays. Not in the thesis."""
+    credit_salience: float = 0.0
+    """With ``credit_weights``, a click's share for each move of the window is also
+    weighted by the move's size over the largest move's in the window, to this power
+    (:func:`uwl.credit.salient`): people judge the moves they see, so a late click after a
+    creep and a probe reaches the probe. 0 (the delay's chance alone) leaves the shares as
+    ``credit_weights`` gives them. Not in the thesis."""
     credit_move: CreditMove = "applied"
     """The control a move that gained (rule 8-6) or was clicked for (rule 6-3, and the
     moves late clicks are credited to) is stored as. ``"applied"``: the control ``y``
@@ -205,8 +211,10 @@ class LearnerConfig:
     """While a walk is below the best reward it has reached (it gained and then lost
     some), the probe wait of its state is the shortest, whatever its block's back-off: a
     walk that crept off a flat top is then one probe from it, where the back-off earned
-    on the top itself would leave it a reward step below for the rest of the walk. Not in
-    the thesis."""
+    on the top itself would leave it a reward step below for the rest of the walk. A
+    probe round made there neither backs its block off nor, where it finds the way back
+    up, resets the block's back-off: on a small top, the probes that fall off and come
+    back would otherwise keep the top probed at the shortest wait. Not in the thesis."""
     probe_growth: int = 0
     """Once a block's probe rounds have found nothing this many times (and the walk has
     gained reward), each further round's probes are twice as large as the last, up to K:
@@ -301,6 +309,9 @@ class LearnerConfig:
         if not (math.isfinite(self.penalty_erosion) and self.penalty_erosion >= 0):
             raise UwlInputError("penalty_erosion must be a number >= 0, got "
                                 f"{self.penalty_erosion}")
+        if not (math.isfinite(self.credit_salience) and self.credit_salience >= 0):
+            raise UwlInputError(f"credit_salience must be a power >= 0, got "
+                                f"{self.credit_salience}")
         if self.penalty_doubt and not (self.penalty_erosion > 0 and self.click_evidence > 0):
             raise UwlInputError("penalty_doubt needs penalty_erosion > 0 and "
                                 f"click_evidence > 0, got {self.penalty_erosion} and "
@@ -434,8 +445,10 @@ class LearnerConfig:
         (``penalty_erosion=1``, ``penalty_doubt=True``): a penalty takes its share from
         the credit of the cells it is credited to, and a cell whose credit runs out keeps
         the state until a probe there is praised, so that a person who has changed their
-        mind is heard. Not the default for ``binary_feedback``: the thesis's rules 6-3
-        and 6-4 stay that.
+        mind is heard; and credit for the moves a person saw (``credit_salience=1``): a
+        late click's shares weighted by each move's size, so that a click after a creep
+        and a probe teaches the probe. Not the default for ``binary_feedback``: the
+        thesis's rules 6-3 and 6-4 stay that.
 
         Parameters
         ----------
@@ -452,7 +465,8 @@ class LearnerConfig:
         return cls(system=system, binary_feedback=True, credit_weights=credit_weights,
                    click_evidence=PEOPLE_EVIDENCE, penalty_credit="none",
                    exploration=PEOPLE_EXPLORATION, still_band=PEOPLE_BAND,
-                   penalty_erosion=PEOPLE_EROSION, penalty_doubt=True)
+                   penalty_erosion=PEOPLE_EROSION, penalty_doubt=True,
+                   credit_salience=PEOPLE_SALIENCE)
 
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain JSON values.
@@ -504,6 +518,9 @@ PEOPLE_EROSION = 1.0
 """``penalty_erosion`` of :meth:`LearnerConfig.for_people`, with ``penalty_doubt``: a
 penalty spends as much credit as a rewarding click gives; chosen on seeds 100-129 (of 1
 and 5)."""
+PEOPLE_SALIENCE = 1.0
+"""``credit_salience`` of :meth:`LearnerConfig.for_people`: a click's shares weighted by
+each move's size; chosen on seeds 100-159 (of 0, 1 and 2)."""
 PEOPLE_BAND = 0.1
 """``still_band`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109 (of 0.1 and
 0.25)."""
@@ -516,7 +533,7 @@ SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_s
 """The fields of :mod:`uwl.selection` and the later opt-in fields of probing and the
 memory, left out of :meth:`LearnerConfig.to_dict` at their defaults."""
 CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit", "credit_move",
-                                  "penalty_erosion", "penalty_doubt")
+                                  "penalty_erosion", "penalty_doubt", "credit_salience")
 """The fields of :mod:`uwl.credit` and ``credit_move``, left out of
 :meth:`LearnerConfig.to_dict` at their defaults."""
 OMITTED_AT_DEFAULT: tuple[str, ...] = SELECTION_FIELDS + CREDIT_FIELDS

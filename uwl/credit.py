@@ -28,8 +28,21 @@ credits a penalty to the move it is heard on alone (rule 6-4 as written), reward
 over the whole window; ``"none"`` learns from rewards alone; ``"window"`` credits both
 alike.
 
-Neither is in the thesis; both at their defaults (``click_evidence=0``,
-``penalty_credit="window"``) leave rules 6-3 and 6-4 exactly as before.
+*Credit for the moves a person saw* (``LearnerConfig.credit_salience``). People judge
+movement (6.5.2), and a move too small to see is not what a late click was about: a robot
+that creeps a few millimetres a step and then probes is clicked for the probe. The delay's
+chance of each move of the window is weighted by the move's size over the largest move's
+in the window, to the power ``p``,
+
+    s_d ∝ w_d · (|Δx_d| / max_j |Δx_j|)^p,
+
+each size measured in memory cells per axis, and the shares are scaled so that the
+likeliest move gets the click whole; a share under :data:`LEAST_SHARE` is no credit. A
+window whose moves all stood still keeps the delay's shares: a still robot praised on
+its top is praised for standing there.
+
+None of them is in the thesis; at their defaults (``click_evidence=0``,
+``penalty_credit="window"``, ``credit_salience=0``) rules 6-3 and 6-4 are exactly as before.
 """
 
 from __future__ import annotations
@@ -44,6 +57,11 @@ PENALTY_CREDITS: tuple[str, ...] = ("window", "heard", "none")
 """How a penalising click is credited: over the window, to the move heard on, or not."""
 
 M = TypeVar("M")
+
+LEAST_SHARE = 1e-3
+"""A share of a click's credit below this, after :func:`salient`, is no credit: a cell
+that holds nothing takes a click's move whole, whatever its share, so a move the person
+cannot have seen must not be written at all."""
 
 
 def evidence_step(weight: float, share: float, cap: float) -> tuple[float, float]:
@@ -102,3 +120,47 @@ def penalised(credited: list[tuple[float, M]], heard: M, mode: PenaltyCredit
     if mode == "heard":
         return [(1.0, heard)]
     return []
+
+
+def salient(credited: list[tuple[float, M]], sizes: list[float], power: float
+            ) -> list[tuple[float, M]]:
+    """A click's shares weighted by the size of each move, so that it reaches the moves the
+    person could see (``LearnerConfig.credit_salience``).
+
+    Parameters
+    ----------
+    credited
+        The window's moves with the delay's shares (``TrainingMemory.credit``).
+    sizes
+        Each move's size (``>= 0``, in memory cells), in the same order.
+    power
+        ``p >= 0``: 0 leaves the shares as they are, 1 weights them by the size.
+
+    Returns
+    -------
+    list of (share, move)
+        The moves whose share ``w · (size / largest)^p``, over the largest such, is at
+        least :data:`LEAST_SHARE`, in order; ``credited`` itself where ``power`` is 0 or
+        no move moved.
+
+    Raises
+    ------
+    UwlInputError
+        If the lists differ in length, a size is negative or not finite, or ``power`` is
+        negative.
+    """
+    if len(sizes) != len(credited):
+        raise UwlInputError(f"one size per credited move: {len(sizes)} sizes for "
+                            f"{len(credited)} moves")
+    if not all(math.isfinite(v) and v >= 0 for v in sizes):
+        raise UwlInputError(f"move sizes must be finite and >= 0, got {sizes}")
+    if not (math.isfinite(power) and power >= 0):
+        raise UwlInputError(f"the salience power must be >= 0, got {power!r}")
+    largest = max(sizes, default=0.0)
+    if power == 0 or largest <= 0:
+        return credited
+    weighed = [share * (size / largest) ** power for (share, _), size in zip(credited, sizes,
+                                                                            strict=True)]
+    top = max(weighed)
+    return [(w / top, mv) for w, (_, mv) in zip(weighed, credited, strict=True)
+            if w / top >= LEAST_SHARE]

@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike
 from uwl import checkpoint
 from uwl.checks import ControlCheck, FloatArray, StateCheck, as_feedback, as_vector
 from uwl.config import LearnerConfig
-from uwl.credit import penalised
+from uwl.credit import penalised, salient
 from uwl.errors import UwlInputError
 from uwl.measurements import StepMeasurement
 from uwl.memory import Move, TrainingMemory, Update
@@ -416,6 +416,9 @@ class Learner:
             return []
         mem, cfg = self.memory, self.config
         credited = mem.credit(cfg.credit_weights, move)
+        if cfg.credit_salience > 0:  # the moves the person could see (uwl.credit)
+            sizes = [float(np.linalg.norm((mv.x_next - mv.x) / mem.width)) for _, mv in credited]
+            credited = salient(credited, sizes, cfg.credit_salience)
         cap = cfg.click_evidence
         if d > 0:
             return [mem.binary_reward(k, mv.x, mv.y, share=share, evidence=cap)

@@ -13,8 +13,10 @@ walk has gained any reward, a probe is an excursion: held for up to ``probe_step
 while nothing comes, so that it crosses a flat area to the slope rather than being pulled
 back by the field at once; not with clicks (``binary_feedback``), whose silence says
 nothing of the reward. With ``loss_probe``, while a walk is below the best reward it has
-reached the wait is the shortest, and a round made there does not back its block off: a
-walk that crept off a flat top is not on a top, whatever the block learnt on the top itself.
+reached the wait is the shortest, and a round made there neither backs its block off nor,
+by finding the way back up, resets it: a walk that crept off a flat top is not on a top,
+whatever the block learnt on the top itself, and a probe that falls off a small top and
+is undone does not make the top's block probe afresh.
 """
 
 from __future__ import annotations
@@ -259,7 +261,10 @@ class Prober:
                 cell, self.origin = self.origin, None
         self.quiet = 0
         if d > 0:  # the probe found a better state: probe soon again here
-            self.fails.pop(self.block(cell), None)
+            if not (self.from_below and self.config.loss_probe):
+                # from below the walk's best, a gain is the way back to a level already
+                # reached, not news of the block: a top's back-off is kept
+                self.fails.pop(self.block(cell), None)
             return
         self.turn += 1
         if self.from_below and self.config.loss_probe:

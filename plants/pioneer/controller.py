@@ -174,7 +174,8 @@ class SocialController:
         p = self.params
         if p.tracking:
             return self._follow(estimate, np.asarray(mu, dtype=np.float64))
-        s_d = rotation(estimate.beta) @ np.asarray(mu, dtype=np.float64)
+        s_d = np.asarray(rotation(estimate.beta) @ np.asarray(mu, dtype=np.float64),
+                         dtype=np.float64)
         if p.feed_forward:
             size = float(np.hypot(*s_d))
             if size > 0:

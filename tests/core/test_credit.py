@@ -129,8 +129,9 @@ def test_config_checks_and_leaves_the_defaults_out() -> None:
 def test_for_people_weighs_clicks_and_leaves_the_thesis_rule_the_default() -> None:
     cfg = LearnerConfig.for_people((0.5, 1.0, 1.0, 0.5))
     assert (cfg.binary_feedback, cfg.credit_weights, cfg.click_evidence,
-            cfg.penalty_credit, cfg.exploration, cfg.penalty_erosion, cfg.penalty_doubt) == \
-        (True, (0.5, 1.0, 1.0, 0.5), 5.0, "none", 0.15, 1.0, True)
+            cfg.penalty_credit, cfg.exploration, cfg.penalty_erosion, cfg.penalty_doubt,
+            cfg.credit_salience) == \
+        (True, (0.5, 1.0, 1.0, 0.5), 5.0, "none", 0.15, 1.0, True, 1.0)
     plain = LearnerConfig(binary_feedback=True)
     assert (plain.click_evidence, plain.penalty_credit) == (0.0, "window")
     assert LearnerConfig.faithful().click_evidence == 0.0

@@ -273,6 +273,31 @@ def test_a_round_from_below_the_best_does_not_back_off_but_one_from_it_does() ->
     assert p.fails == {(0,): 1}
 
 
+def test_the_way_back_up_from_below_keeps_the_blocks_back_off() -> None:
+    cfg = LearnerConfig(exploration=0.2, exploration_after=1, probe="axes", loss_probe=True)
+    p = Prober(cfg, np.array([500.0]), np.random.default_rng(0))
+    p.fails[(0,)] = 3  # the top's block, backed off 3 rounds
+    p.feedback(0.0)
+    p.below = True  # fell off the top: the shortest wait
+    assert p.move((0,), np.zeros(1)).tolist() == [100.0]
+    p.below = False
+    p.feedback(0.1)  # the probe found the way back up
+    assert p.fails == {(0,): 3}
+    p.quiet = 8  # the top's wait, 2^3
+    assert p.move((0,), np.zeros(1)).tolist() == [100.0]  # from the top itself ...
+    p.feedback(0.1)  # ... a gain is news: the wait starts afresh
+    assert p.fails == {}
+    plain = Prober(LearnerConfig(exploration=0.2, exploration_after=1, probe="axes"),
+                   np.array([500.0]), np.random.default_rng(0))
+    plain.fails[(0,)] = 3
+    plain.feedback(0.0)
+    plain.below = True
+    plain.quiet = 8
+    plain.move((0,), np.zeros(1))
+    plain.feedback(0.1)  # without loss probes any gain resets it
+    assert plain.fails == {}
+
+
 @settings(max_examples=40, deadline=None)
 @given(st.lists(st.sampled_from([-0.2, -0.1, 0.0, 0.1, 0.2]), min_size=1, max_size=15))
 def test_the_wait_is_the_shortest_exactly_while_below_a_gained_best(ds: list) -> None:

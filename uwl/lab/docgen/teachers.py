@@ -21,6 +21,14 @@ def _num(v: float | None, digits: int = 2) -> str:
         f"{v:.0f}"
 
 
+def _verdict(value: float | None, target: float, at_least: bool) -> str:
+    """``"met"`` or ``"missed"``: ``value`` at least (or at most) ``target``; ``None``
+    (never got there) misses an upper bound."""
+    if value is None:
+        return "missed"
+    return "met" if (value >= target if at_least else value <= target) else "missed"
+
+
 def _walks(cell: dict[str, Any]) -> str:
     med = cell["walks_to_competence_median"]
     share = cell["competent_share"]
@@ -101,7 +109,9 @@ def page(summary: dict[str, Any]) -> str:
         "taught cell a move under a tenth of a cell is not made (`still_band`), and "
         "penalties that doubt: each takes its share from the credit of the cells it is "
         "credited to, and a cell whose credit runs out keeps the state until a probe "
-        "there is praised (`penalty_erosion`, `penalty_doubt`); "
+        "there is praised (`penalty_erosion`, `penalty_doubt`), and credit for the moves "
+        "a person saw: each move's share of a late click also weighted by its size over "
+        "the largest move's in the window (`credit_salience`); "
         "`uwl-thesis` credits the "
         "move the click is heard on (rules 6-3, 6-4 as written). Each cell: success over "
         "walks 2-40, median "
@@ -158,10 +168,13 @@ def page(summary: dict[str, Any]) -> str:
     lines += [
         "", "## Against the targets", "",
         f"- Person clicking on 5% of steps, 0-3 s late, 10% wrong: uwl's median success "
-        f"over walks 2-40 is {_num(u['success_2_on']['median'])} (target at least 0.9), "
-        f"median walks to competence {_walks(u)} (target: by walk 10).",
+        f"over walks 2-40 is {_num(u['success_2_on']['median'], 3)} (target at least 0.9: "
+        f"{_verdict(u['success_2_on']['median'], 0.9, True)}), median walks to competence "
+        f"{_walks(u)} (target: by walk 10: "
+        f"{_verdict(u['walks_to_competence_median'], 10, False)}).",
         f"- At a 1% comment rate: median walks to competence {_walks(sparse['uwl'])} "
-        "(target: by walk 20).",
+        f"(target: by walk 20: "
+        f"{_verdict(sparse['uwl']['walks_to_competence_median'], 20, False)}).",
         "- Clicks to competence (target: TAMER needs at least 3 times uwl's): "
         + ratio_text("TAMER", u["clicks_to_competence"]["median"],
                  t["clicks_to_competence"]["median"], "clicks") + ".",
