@@ -260,15 +260,16 @@ class Prober:
             if self.origin is not None:  # the round is the block's it started from
                 cell, self.origin = self.origin, None
         self.quiet = 0
+        # below the walk's best a round says nothing of the block: a gain there is the way
+        # back to a level already reached, a loss is no top's (loss_probe)
+        below = self.from_below and self.config.loss_probe
         if d > 0:  # the probe found a better state: probe soon again here
-            if not (self.from_below and self.config.loss_probe):
-                # from below the walk's best, a gain is the way back to a level already
-                # reached, not news of the block: a top's back-off is kept
+            if not below:
                 self.fails.pop(self.block(cell), None)
             return
         self.turn += 1
-        if self.from_below and self.config.loss_probe:
-            return  # from below the walk's best it was no top: its rounds do not back it off
+        if below:
+            return
         # a round found nothing better (for "axes": no direction did): wait longer here
         if self.config.probe == "random" or self.turn % (2 * self.m) == 0:
             block = self.block(cell)
