@@ -216,6 +216,7 @@ def learner_state(learner: Checkpointed, teacher: Teacher | None = None) -> Stat
         "probe_lost": prober.lost,
         "probe_from_below": prober.from_below,
         "probe_fails": [[*cell, n] for cell, n in prober.fails.items()],
+        "probe_content": [[*cell, n] for cell, n in prober.content.items()],
         "probe_walled": None if prober.walled is None else list(prober.walled),
         "probe_origin": None if prober.origin is None else list(prober.origin),
         "walk_level": learner.level,
@@ -555,6 +556,8 @@ def _restore(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: Plant,
     prober.origin = None if origin is None else tuple(int(v) for v in origin)
     prober.fails = {tuple(int(v) for v in row[:-1]): int(row[-1])
                     for row in meta["probe_fails"]}
+    prober.content = {tuple(int(v) for v in row[:-1]): int(row[-1])  # none before praise
+                      for row in meta.get("probe_content", [])}
     prober.rng.bit_generator.state = meta["rng"]
     if learner.selection is not None and "selection" in meta:
         learner.selection.load(meta["selection"])

@@ -94,6 +94,14 @@ class LearnerConfig:
     robot then stops doing what keeps being called bad and waits there for a probe, whose
     approved move the next rewarding click stores, in place of going on towards what the
     person wanted before. Needs ``h``; without it the target stays. Not in the thesis."""
+    praise_backoff: bool = False
+    """With ``binary_feedback``, a rewarding click heard when every move it may be about
+    (over ``credit_weights``) stood still, each under half a memory cell on every axis,
+    backs off the probes of its cell's block for the rest of the walk, as one more probe
+    round that found nothing better (:meth:`uwl.probing.Prober.content_with`): a person
+    who praises a robot that stands is content with where it is, and a probe from there
+    risks more than it tells. The back-off ends with the walk (``Learner.begin_walk``),
+    so the next walk probes as before. Not in the thesis."""
     credit_salience: float = 0.0
     """With ``credit_weights``, a click's share for each move of the window is also
     weighted by the move's size over the largest move's in the window, to this power
@@ -316,6 +324,9 @@ class LearnerConfig:
             raise UwlInputError("penalty_doubt needs penalty_erosion > 0 and "
                                 f"click_evidence > 0, got {self.penalty_erosion} and "
                                 f"{self.click_evidence}")
+        if self.praise_backoff and not self.binary_feedback:
+            raise UwlInputError("praise_backoff needs binary_feedback: it listens for a "
+                                "person's praise, got binary_feedback=False")
         if not 0 <= self.still_band < 1:
             raise UwlInputError(f"still_band must be in [0, 1), got {self.still_band}")
         if not 0 < self.probe_shrink <= 1:
@@ -447,7 +458,9 @@ class LearnerConfig:
         the state until a probe there is praised, so that a person who has changed their
         mind is heard; and credit for the moves a person saw (``credit_salience=1``): a
         late click's shares weighted by each move's size, so that a click after a creep
-        and a probe teaches the probe. Not the default for ``binary_feedback``: the
+        and a probe teaches the probe; and probes that wait while a person is content
+        (``praise_backoff=True``): praise for a robot that stood still backs off the probes
+        of its block for the rest of the walk. Not the default for ``binary_feedback``: the
         thesis's rules 6-3 and 6-4 stay that.
 
         Parameters
@@ -466,7 +479,7 @@ class LearnerConfig:
                    click_evidence=PEOPLE_EVIDENCE, penalty_credit="none",
                    exploration=PEOPLE_EXPLORATION, still_band=PEOPLE_BAND,
                    penalty_erosion=PEOPLE_EROSION, penalty_doubt=True,
-                   credit_salience=PEOPLE_SALIENCE)
+                   credit_salience=PEOPLE_SALIENCE, praise_backoff=True)
 
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain JSON values.
@@ -533,7 +546,8 @@ SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_s
 """The fields of :mod:`uwl.selection` and the later opt-in fields of probing and the
 memory, left out of :meth:`LearnerConfig.to_dict` at their defaults."""
 CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit", "credit_move",
-                                  "penalty_erosion", "penalty_doubt", "credit_salience")
+                                  "penalty_erosion", "penalty_doubt", "credit_salience",
+                                  "praise_backoff")
 """The fields of :mod:`uwl.credit` and ``credit_move``, left out of
 :meth:`LearnerConfig.to_dict` at their defaults."""
 OMITTED_AT_DEFAULT: tuple[str, ...] = SELECTION_FIELDS + CREDIT_FIELDS

@@ -40,6 +40,10 @@ from uwl.threads import AdaptiveThread, ReactiveThread, ThreadStep, Visit, no_st
 
 HINDSIGHT_SPEED = 0.8
 """The largest hindsight target, as a share of K."""
+STOOD = 0.5
+"""A move shorter than this share of a memory cell on every axis stood still, for
+``praise_backoff``: a probe is longer, and so is a move a person would call progress
+on the social positioning plant (25 mm of 50 mm cells)."""
 
 
 class Learner:
@@ -192,12 +196,13 @@ class Learner:
         A quiet spell counts the steps of one walk without feedback (with
         ``quiet_per_walk``), so one that ended the last walk (at its top step, say) does
         not make the new walk's first move a probe; and ``hindsight`` looks back only on
-        this walk's moves. A loop that does not call it loses neither data nor safety:
-        the path is also cut wherever a move does
-        not start where the last one ended.
+        this walk's moves, as ``praise_backoff``'s back-off lasts for this walk alone. A
+        loop that does not call it loses neither data nor safety: the path is also cut
+        wherever a move does not start where the last one ended.
         """
         if self.config.quiet_per_walk:
             self.prober.quiet = 0
+        self.prober.new_walk()
         self.level = self.best = 0.0
         self.prober.below = False
         self.prober.lost = True
@@ -257,6 +262,8 @@ class Learner:
         credited = self._credited(xv, yv, xn)
         # asked of g before anything changes: a g that is refused leaves the learner as it was
         stopped = self._wall_probe and d == 0 and self._stopped(xv, yv, xn)
+        # asked before the memory remembers this move: the window it looks back over
+        content = self._content(xv, yv, xn, d)
 
         k = self.step
         u, cell = self._inputs_and_cell(xv)
@@ -273,11 +280,24 @@ class Learner:
         reactive = self._reactive_epoch(k) if self.config.reactive else self._idle
         self.step = k + 1
         self.prober.feedback(d)
+        if content:
+            self.prober.content_with(cell)
         if self._wall_probe:
             self.prober.blocked(cell if stopped else None)
         return StepMeasurement(k, yv, d, tuple(updates), len(self.memory), adaptive, reactive)
 
     # -- inside a step ---------------------------------------------------------------------------
+    def _content(self, x: FloatArray, y: FloatArray, x_next: FloatArray, d: float) -> bool:
+        """Whether a rewarding click praises a robot that stood (``praise_backoff``): no
+        probe was made, and every move the click may be about over ``credit_weights`` is
+        under :data:`STOOD` of a cell on every axis."""
+        if not (self.config.praise_backoff and d > 0) or self.prober.probing is not None:
+            return False
+        mem = self.memory
+        window = mem.credit(self.config.credit_weights, Move(self.step, x, y, x_next))
+        return all(bool(np.all(np.abs(mv.x_next - mv.x) < STOOD * mem.width))
+                   for _, mv in window)
+
     def _inputs_and_cell(self, xv: FloatArray) -> tuple[FloatArray, tuple[int, ...]]:
         # the state act() was asked about, as a walk passes it: its inputs and cell are known
         acted = self._acted

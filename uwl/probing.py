@@ -96,6 +96,10 @@ class Prober:
         self.fails: dict[Cell, int] = {}
         """Per block of cells (:meth:`block`), the probe rounds that found nothing better
         there."""
+        self.content: dict[Cell, int] = {}
+        """Per block, this walk's praises of a robot that stood there
+        (:meth:`content_with`); each backs off the block's wait as a round in
+        :attr:`fails` does, until :meth:`new_walk`."""
 
     @property
     def active(self) -> bool:
@@ -114,14 +118,16 @@ class Prober:
         -------
         float
             ``exploration_after`` times ``exploration_backoff`` to the power of the probe
-            rounds that found nothing better there, at most ``exploration_max_wait``.
+            rounds that found nothing better there and of this walk's praises of a robot
+            that stood there (:meth:`content_with`), at most ``exploration_max_wait``.
         """
         cfg = self.config
         if self.walled is not None and self.block(cell) == self.walled:
             return float(cfg.exploration_after)
         if self.below and cfg.loss_probe:
             return float(cfg.exploration_after)
-        fails = self.fails.get(self.block(cell), 0)
+        block = self.block(cell)
+        fails = self.fails.get(block, 0) + self.content.get(block, 0)
         return float(min(cfg.exploration_after * cfg.exploration_backoff ** fails,
                          cfg.exploration_max_wait))
 
@@ -274,6 +280,22 @@ class Prober:
         if self.config.probe == "random" or self.turn % (2 * self.m) == 0:
             block = self.block(cell)
             self.fails[block] = self.fails.get(block, 0) + 1
+
+    def content_with(self, cell: Cell) -> None:
+        """Back off the probes of ``cell``'s block for the rest of the walk: a person
+        praised the robot standing there (``praise_backoff``).
+
+        Parameters
+        ----------
+        cell
+            The memory cell the praised robot stood in.
+        """
+        block = self.block(cell)
+        self.content[block] = self.content.get(block, 0) + 1
+
+    def new_walk(self) -> None:
+        """Start a walk: the last walk's :attr:`content` is forgotten."""
+        self.content.clear()
 
     def blocked(self, cell: Cell | None) -> None:
         """Say whether the last move was stopped by a wall, and from which cell.

@@ -111,7 +111,10 @@ def page(summary: dict[str, Any]) -> str:
         "credited to, and a cell whose credit runs out keeps the state until a probe "
         "there is praised (`penalty_erosion`, `penalty_doubt`), and credit for the moves "
         "a person saw: each move's share of a late click also weighted by its size over "
-        "the largest move's in the window (`credit_salience`); "
+        "the largest move's in the window (`credit_salience`), and probes that wait "
+        "while the person is content: a praise for a robot that stood still through the "
+        "whole delay window backs off its cell's probes for the rest of the walk "
+        "(`praise_backoff`); "
         "`uwl-thesis` credits the "
         "move the click is heard on (rules 6-3, 6-4 as written). Each cell: success over "
         "walks 2-40, median "
@@ -124,7 +127,9 @@ def page(summary: dict[str, Any]) -> str:
         "over the delays' chances, the evidence cap of 5, rewards alone, probes of "
         "0.15 K, the band) on seeds 100 to 109 with the person of the second row, the "
         "doubting penalties on seeds 100 to 129 with all of the people and the change of "
-        "preference (`docs/choices.md`), TAMER's and COACH's (a feature grid of 30 "
+        "preference, the size weighting on seeds 100 to 159 with the 1% person, the "
+        "content back-off on seeds 100 to 159 with the target and the 1% person "
+        "(`docs/choices.md`), TAMER's and COACH's (a feature grid of 30 "
         "centres per axis, actions of 0.2 K) on seeds 100 to 104.",
         "",
         f"Produced by `uwl reproduce teachers --seeds {len(seeds)} --out RUN` and "
