@@ -215,8 +215,8 @@ def learner_state(learner: Checkpointed, teacher: Teacher | None = None) -> Stat
         "probe_remaining": prober.remaining,
         "probe_lost": prober.lost,
         "probe_from_below": prober.from_below,
-        "probe_fails": [[*cell, n] for cell, n in prober.fails.items()],
-        "probe_content": [[*cell, n] for cell, n in prober.content.items()],
+        "probe_fails": _counts_out(prober.fails),
+        "probe_content": _counts_out(prober.content),
         "probe_walled": None if prober.walled is None else list(prober.walled),
         "probe_origin": None if prober.origin is None else list(prober.origin),
         "walk_level": learner.level,
@@ -523,6 +523,16 @@ def restore_learner(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: 
         raise UwlInputError(f"{source}: not a whole learner checkpoint ({what})") from exc
 
 
+def _counts_out(counts: dict[tuple[int, ...], int]) -> list[list[int]]:
+    """Per-cell counts as JSON rows: the cell's indices, then the count."""
+    return [[*cell, n] for cell, n in counts.items()]
+
+
+def _counts_in(rows: list[list[int]]) -> dict[tuple[int, ...], int]:
+    """The per-cell counts that :func:`_counts_out` wrote."""
+    return {tuple(int(v) for v in row[:-1]): int(row[-1]) for row in rows}
+
+
 def _restore(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: Plant,
              config: LearnerConfig, build: Build[L]) -> L:
     learner = build(plant, config, seed=int(meta["seed"]), resolution=meta["resolution"])
@@ -554,10 +564,8 @@ def _restore(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: Plant,
     prober.walled = None if walled is None else tuple(int(v) for v in walled)
     origin = meta.get("probe_origin")
     prober.origin = None if origin is None else tuple(int(v) for v in origin)
-    prober.fails = {tuple(int(v) for v in row[:-1]): int(row[-1])
-                    for row in meta["probe_fails"]}
-    prober.content = {tuple(int(v) for v in row[:-1]): int(row[-1])  # none before praise
-                      for row in meta.get("probe_content", [])}
+    prober.fails = _counts_in(meta["probe_fails"])
+    prober.content = _counts_in(meta.get("probe_content", []))  # none before praise
     prober.rng.bit_generator.state = meta["rng"]
     if learner.selection is not None and "selection" in meta:
         learner.selection.load(meta["selection"])

@@ -122,11 +122,11 @@ class Prober:
             that stood there (:meth:`content_with`), at most ``exploration_max_wait``.
         """
         cfg = self.config
-        if self.walled is not None and self.block(cell) == self.walled:
+        block = self.block(cell)
+        if self.walled is not None and block == self.walled:
             return float(cfg.exploration_after)
         if self.below and cfg.loss_probe:
             return float(cfg.exploration_after)
-        block = self.block(cell)
         fails = self.fails.get(block, 0) + self.content.get(block, 0)
         return float(min(cfg.exploration_after * cfg.exploration_backoff ** fails,
                          cfg.exploration_max_wait))
