@@ -202,26 +202,33 @@ def test_the_simulated_person_is_a_public_person() -> None:
 
 def test_teachers_runs_every_method_with_every_person(tmp_path: Path) -> None:
     from uwl.lab.docgen.teachers import page
-    from uwl.lab.reproduce.teachers import METHODS, PEOPLE
+    from uwl.lab.reproduce.teachers import METHODS, PEOPLE, PREFERENCES
 
     out = tmp_path / "teachers"
     summary = _run("teachers", out)
-    assert set(summary["table"]) == {p.name for p in PEOPLE}
-    assert all(set(row) == set(METHODS) for row in summary["table"].values())
-    assert set(summary["change"]) == set(METHODS)
+    assert summary["preferences"] == list(PREFERENCES) == ["one-peak", "corridor"]
+    for pref in PREFERENCES:
+        assert set(summary["table"][pref]) == {p.name for p in PEOPLE}
+        assert all(set(row) == set(METHODS) for row in summary["table"][pref].values())
+        assert set(summary["change"][pref]) == set(METHODS)
     seed = _results(out)
     # the quick budget: 2 walks of 30 steps; a 5% person gives few clicks in 60 steps
-    clicks = seed["rows"][PEOPLE[0].name]["uwl"]["clicks"]
+    clicks = seed["one-peak"]["rows"][PEOPLE[0].name]["uwl"]["clicks"]
     assert 0 <= clicks <= 60
+    # the corridor is its own run, stored apart: its walks start elsewhere
+    assert (out / "seed-0" / "corridor-uwl" / "metrics.json").is_file()
     text = page(summary)
-    assert "| oracle, 5%, on time |" in text and "## A change of preference" in text
+    assert "| oracle, 5%, on time |" in text and "### A change of preference" in text
+    assert "## `one-peak`" in text and "## `corridor`" in text
+    assert text.count("- Person clicking on 5% of steps") == 2
     # each method is cached apart, under a key that holds its own settings: a rerun reads
     # every method back, and a change of uwl's configuration reruns uwl alone
     from uwl.lab.reproduce.teachers import QUICK, method_settings, run_method
 
     stored = (out / "seed-0" / "uwl" / "metrics.json").stat().st_mtime_ns
     again = run_method(0, "uwl", out, QUICK)
-    assert all(again["rows"][p.name] == seed["rows"][p.name]["uwl"] for p in PEOPLE) and \
+    assert all(again["rows"][p.name] == seed["one-peak"]["rows"][p.name]["uwl"]
+               for p in PEOPLE) and \
         (out / "seed-0" / "uwl" / "metrics.json").stat().st_mtime_ns == stored
     assert method_settings("uwl") != method_settings("uwl-thesis")
     assert all(s["penalty_credit"] == "none" for s in method_settings("uwl"))
@@ -249,3 +256,21 @@ def test_teachers_page_bounds_the_ratio_of_a_method_that_never_got_there() -> No
     assert ratio_text("tamer", 20.0, 60.0, "clicks") == (
         "tamer needs 3.00 times uwl's clicks (60 against 20)")
     assert ratio_text("tamer", None, 60.0, "clicks").startswith("no ratio")
+
+
+def test_teachers_clicks_ratio_is_judged_on_the_median_seed() -> None:
+    from uwl.lab.docgen.teachers import _clicks_ratio
+
+    uwl = {"clicks_to_competence": {"median": 20.0}}
+    # TAMER competent on 2 of 20 seeds: its median seed never got there, the 2 are named apart
+    few = {"clicks_to_competence": {"median": 225.0}, "walks_to_competence_median": None,
+           "competent_share": 0.1}
+    assert _clicks_ratio(uwl, few) == (
+        "TAMER did not become competent on the median seed (uwl: 20 clicks); on the 10% of "
+        "seeds where it did, it needed a median 225 clicks, 11.25 times uwl's")
+    most = {**few, "walks_to_competence_median": 12.0, "competent_share": 0.8}
+    assert _clicks_ratio(uwl, most) == "TAMER needs 11.25 times uwl's clicks (225 against 20)"
+    none = {"clicks_to_competence": {"median": None}, "walks_to_competence_median": None,
+            "competent_share": 0.0}
+    assert _clicks_ratio(uwl, none) == ("TAMER did not become competent on the median seed "
+                                        "(uwl: 20 clicks)")

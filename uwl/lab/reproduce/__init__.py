@@ -71,7 +71,8 @@ PROTOCOLS: dict[str, tuple[str, str]] = {
     "set-points": ("uwl.lab.reproduce.tracking", "second-order plants (a mass-spring-damper, "
                    "a DC motor, a pendulum near upright) to a set point and held (new)"),
     "teachers": ("uwl.lab.reproduce.teachers", "uwl, TAMER and COACH taught by simulated "
-                 "people: kinds, delays, comment and error rates (new)"),
+                 "people on one peak and the corridor's upper half: kinds, delays, comment "
+                 "and error rates (new)"),
     "ch7-moves": ("uwl.lab.reproduce.robot", "pre-defined moves beside a standing person on "
                   "the Pioneer (Fig. 7-4)"),
     "ch7-pre-learnt": ("uwl.lab.reproduce.robot", "a behaviour learnt on the ideal plant "

@@ -1,7 +1,10 @@
 """``uwl reproduce teachers``: uwl, TAMER and COACH taught by simulated people (issue 11).
 
 Every method meets the same people (:mod:`uwl.people`), on the same seeds and the same
-starts, on the social positioning plant's ``one-peak`` preference: 40 walks of 400 steps,
+starts, on two of the social positioning plant's preferences (:data:`PREFERENCES`):
+``one-peak`` and the corridor's upper half (``corridor``, whose person wants the robot at
+its upper peak, [-700, 700] mm, on a slope that covers nearly all of the half): 40 walks
+of 400 steps,
 the first 3 from the reward slope (5.4.1). A person judges *movement*: a move is good
 when it ends on the top reward step or brings the robot at least 25 mm (5% of K) nearer
 the peak, bad otherwise, and a standing robot away from the peak is not commented on
@@ -23,7 +26,7 @@ The methods:
 
 Measured per run: success over walks 2-40, walks to competence (the first walk after
 which 9 of the next 10 succeed) and the clicks the person gave up to it. The preference
-change: 40 walks on ``one-peak``, then 40 on the page's own preference (a peak at
+change: 40 walks on the preference, then 40 on the page's own preference (a peak at
 [600, -400] mm, 6 reward steps, turned 30°), the controller kept; recovery is the walks,
 steps and clicks until competent again.
 """
@@ -98,6 +101,8 @@ PEOPLE = (
 """The people of the table; the second row is the issue's target person."""
 CHANGE = PEOPLE[1]
 """The person who changes their preference mid-run."""
+PREFERENCES = ("one-peak", "corridor")
+"""The preferences taught, each with every person and the change; ``one-peak`` first."""
 
 
 def own_preference() -> Preference:
@@ -188,13 +193,18 @@ def phase(ctrl: Controller, plant: SocialPositioning, teacher: Teacher, budget: 
             "clicks": clicks[-1]}
 
 
-def run_method(seed: int, method: str, out: Path, budget: Budget) -> dict[str, Any]:
-    """One seed of one method: every person, and the preference change; cached per method,
-    so that a change of one method's settings reruns that method alone."""
-    folder = seed_dir(out, seed) / method
+def run_method(seed: int, method: str, out: Path, budget: Budget,
+               preference: str = PREFERENCES[0]) -> dict[str, Any]:
+    """One seed of one method on one preference: every person, and the preference change;
+    cached per method and preference, so that a change of one method's settings reruns
+    that method alone."""
+    first_preference = preference == PREFERENCES[0]
+    folder = seed_dir(out, seed) / (method if first_preference else f"{preference}-{method}")
     key = {"protocol": "teachers", "budget": budget.to_json(), "seed": seed,
            "people": [asdict(p) for p in PEOPLE], "method": method,
            "settings": method_settings(method)}
+    if not first_preference:  # one-peak's key stays as it was, and its stored runs valid
+        key["preference"] = preference
     key = json.loads(json.dumps(key))  # as the stored key reads back: tuples are lists
     hit = cached_seed(folder, key)
     if hit is not None:
@@ -203,11 +213,11 @@ def run_method(seed: int, method: str, out: Path, budget: Budget) -> dict[str, A
     folder.mkdir(parents=True, exist_ok=True)
     rows: dict[str, Any] = {}
     for setting in PEOPLE:
-        plant = SocialPositioning("one-peak")
+        plant = SocialPositioning(preference)
         teacher = person_for(setting, plant, 1000 + seed)
         rows[setting.name] = phase(controller(method, plant, setting, seed), plant, teacher,
                                    budget, seed)
-    first = SocialPositioning("one-peak")
+    first = SocialPositioning(preference)
     ctrl = controller(method, first, CHANGE, seed)
     before = phase(ctrl, first, person_for(CHANGE, first, 1000 + seed), budget, seed)
     second = SocialPositioning(own_preference())
@@ -223,12 +233,18 @@ def run_method(seed: int, method: str, out: Path, budget: Budget) -> dict[str, A
 
 
 def run_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
-    """One seed: every method with every person, and the preference change."""
-    per_method = {m: run_method(seed, m, out, budget) for m in METHODS}
-    metrics = {"rows": {s.name: {m: per_method[m]["rows"][s.name] for m in METHODS}
-                        for s in PEOPLE},
-               "change": {m: per_method[m]["change"] for m in METHODS},
-               "cpu_s": round(sum(per_method[m]["cpu_s"] for m in METHODS), 2)}
+    """One seed: on each preference, every method with every person, and the preference
+    change."""
+    metrics: dict[str, Any] = {}
+    cpu = 0.0
+    for preference in PREFERENCES:
+        per_method = {m: run_method(seed, m, out, budget, preference) for m in METHODS}
+        metrics[preference] = {
+            "rows": {s.name: {m: per_method[m]["rows"][s.name] for m in METHODS}
+                     for s in PEOPLE},
+            "change": {m: per_method[m]["change"] for m in METHODS}}
+        cpu += sum(per_method[m]["cpu_s"] for m in METHODS)
+    metrics["cpu_s"] = round(cpu, 2)
     write_json(seed_dir(out, seed) / "results.json", {"seed": seed, **metrics})
     return metrics
 
@@ -264,22 +280,25 @@ def run(options: ReproduceOptions) -> dict[str, Any]:
     """Run ``teachers`` over the options' seeds; returns the summary."""
     clock = Clock()
     budget, per_seed = run_seeds(options, "teachers", run_seed, FULL, QUICK)
-    table = {s.name: {m: summarise(per_seed, "rows", s.name, m) for m in METHODS}
-             for s in PEOPLE}
-    change = {m: {"before": summarise(per_seed, "change", m, "before"),
-                  "after": summarise(per_seed, "change", m, "after")} for m in METHODS}
-    target = table[CHANGE.name]["uwl"]
+    table = {pref: {s.name: {m: summarise(per_seed, pref, "rows", s.name, m)
+                             for m in METHODS} for s in PEOPLE} for pref in PREFERENCES}
+    change = {pref: {m: {"before": summarise(per_seed, pref, "change", m, "before"),
+                         "after": summarise(per_seed, pref, "change", m, "after")}
+                     for m in METHODS} for pref in PREFERENCES}
     summary = {
         "budget": budget.to_json(),
         "seeds": options.seed_list,
+        "preferences": list(PREFERENCES),
         "people": [asdict(p) for p in PEOPLE],
         "methods": list(METHODS),
         "table": table,
         "change": change,
         "timing": clock.stop(options.jobs),
-        "headline": [f"teachers: uwl with the target person: median success over walks 2-40 "
-                     f"{target['success_2_on']['median']}, median walks to competence "
-                     f"{target['walks_to_competence_median']}"],
+        "headline": [f"teachers, {pref}: uwl with the target person: median success over "
+                     f"walks 2-40 {table[pref][CHANGE.name]['uwl']['success_2_on']['median']}"
+                     f", median walks to competence "
+                     f"{table[pref][CHANGE.name]['uwl']['walks_to_competence_median']}"
+                     for pref in PREFERENCES],
     }
     return summary
 
