@@ -258,19 +258,19 @@ def test_teachers_page_bounds_the_ratio_of_a_method_that_never_got_there() -> No
     assert ratio_text("tamer", None, 60.0, "clicks").startswith("no ratio")
 
 
-def test_teachers_clicks_ratio_is_judged_on_the_median_seed() -> None:
-    from uwl.lab.docgen.teachers import _clicks_ratio
+def test_teachersclicks_ratio_text_is_judged_on_the_median_seed() -> None:
+    from uwl.lab.docgen.teachers import clicks_ratio_text
 
     uwl = {"clicks_to_competence": {"median": 20.0}}
     # TAMER competent on 2 of 20 seeds: its median seed never got there, the 2 are named apart
     few = {"clicks_to_competence": {"median": 225.0}, "walks_to_competence_median": None,
            "competent_share": 0.1}
-    assert _clicks_ratio(uwl, few) == (
+    assert clicks_ratio_text(uwl, few) == (
         "TAMER did not become competent on the median seed (uwl: 20 clicks); on the 10% of "
         "seeds where it did, it needed a median 225 clicks, 11.25 times uwl's")
     most = {**few, "walks_to_competence_median": 12.0, "competent_share": 0.8}
-    assert _clicks_ratio(uwl, most) == "TAMER needs 11.25 times uwl's clicks (225 against 20)"
+    assert clicks_ratio_text(uwl, most) == "TAMER needs 11.25 times uwl's clicks (225 against 20)"
     none = {"clicks_to_competence": {"median": None}, "walks_to_competence_median": None,
             "competent_share": 0.0}
-    assert _clicks_ratio(uwl, none) == ("TAMER did not become competent on the median seed "
+    assert clicks_ratio_text(uwl, none) == ("TAMER did not become competent on the median seed "
                                         "(uwl: 20 clicks)")

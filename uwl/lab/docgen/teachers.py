@@ -187,9 +187,20 @@ def _tables(pref: str, table: dict[str, Any], change: dict[str, Any]) -> list[st
     return lines
 
 
-def _clicks_ratio(u: dict[str, Any], t: dict[str, Any]) -> str:
-    """TAMER's clicks to competence against uwl's, judged on the median seed: where TAMER's
-    median seed never got there, the seeds that did are named apart."""
+def clicks_ratio_text(u: dict[str, Any], t: dict[str, Any]) -> str:
+    """TAMER's clicks to competence against uwl's, in words, judged on the median seed.
+
+    Parameters
+    ----------
+    u, t
+        uwl's and TAMER's cells of the table (:func:`uwl.lab.reproduce.teachers.summarise`).
+
+    Returns
+    -------
+    str
+        The sentence's end: the ratio of the medians, or, where TAMER's median seed never
+        became competent, that and the seeds that did named apart.
+    """
     a, b = u["clicks_to_competence"]["median"], t["clicks_to_competence"]["median"]
     if t["walks_to_competence_median"] is not None or b is None:
         return ratio_text("TAMER", a, b, "clicks")
@@ -217,7 +228,7 @@ def _targets(pref: str, table: dict[str, Any], change: dict[str, Any], walks: in
         f"(target: by walk 20: "
         f"{_verdict(sparse['uwl']['walks_to_competence_median'], 20, False)}).",
         "- Clicks to competence (target: TAMER needs at least 3 times uwl's): "
-        + _clicks_ratio(u, t) + ".",
+        + clicks_ratio_text(u, t) + ".",
     ]
     ua = change["uwl"]["after"]["walks_to_competence_median"]
     for m in ("tamer", "coach"):
