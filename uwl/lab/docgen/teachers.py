@@ -160,18 +160,13 @@ def page(summary: dict[str, Any]) -> str:
 def _tables(pref: str, table: dict[str, Any], change: dict[str, Any]) -> list[str]:
     """The four tables of one preference."""
     head = ["| person | " + " | ".join(METHODS) + " |", "|---|" + "---|" * len(METHODS)]
-    lines = ["", f"## `{pref}`", "", "### Success over walks 2-40", "", *head]
-    for p in PEOPLE:
-        lines.append(f"| {p.name} | " + " | ".join(_success(table[p.name][m])
-                                                  for m in METHODS) + " |")
-    lines += ["", "### Walks to competence (share of seeds competent)", "", *head]
-    for p in PEOPLE:
-        lines.append(f"| {p.name} | " + " | ".join(_walks(table[p.name][m])
-                                                  for m in METHODS) + " |")
-    lines += ["", "### Clicks to competence", "", *head]
-    for p in PEOPLE:
-        lines.append(f"| {p.name} | " + " | ".join(_clicks(table[p.name][m])
-                                                  for m in METHODS) + " |")
+    lines = ["", f"## `{pref}`"]
+    for title, cell in (("Success over walks 2-40", _success),
+                        ("Walks to competence (share of seeds competent)", _walks),
+                        ("Clicks to competence", _clicks)):
+        lines += ["", f"### {title}", "", *head]
+        lines += [f"| {p.name} | " + " | ".join(cell(table[p.name][m]) for m in METHODS)
+                  + " |" for p in PEOPLE]
     lines += ["", "### A change of preference", "",
               f"The person `{CHANGE.name}` teaches `{pref}` for 40 walks, then wants the "
               "robot at [600, -400] mm (6 reward steps, the slope turned 30°) for 40 more; "

@@ -295,10 +295,10 @@ def run(options: ReproduceOptions) -> dict[str, Any]:
         "change": change,
         "timing": clock.stop(options.jobs),
         "headline": [f"teachers, {pref}: uwl with the target person: median success over "
-                     f"walks 2-40 {table[pref][CHANGE.name]['uwl']['success_2_on']['median']}"
-                     f", median walks to competence "
-                     f"{table[pref][CHANGE.name]['uwl']['walks_to_competence_median']}"
-                     for pref in PREFERENCES],
+                     f"walks 2-40 {cell['success_2_on']['median']}, median walks to "
+                     f"competence {cell['walks_to_competence_median']}"
+                     for pref, cell in ((p, table[p][CHANGE.name]["uwl"])
+                                        for p in PREFERENCES)],
     }
     return summary
 
