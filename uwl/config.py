@@ -196,6 +196,13 @@ class LearnerConfig:
     networks' tanh outputs are never asked for their asymptote, where they no longer
     learn, so that a field learnt fast in one place can still be turned in another.
     1 keeps targets whole, as the thesis does. Not in the thesis."""
+    lookahead: int = 0
+    """Steps of the learnt field followed on the plant's model before each act: the learner
+    applies the control that goes straight to where its field leads in this many steps,
+    shortened along its direction to within ``target_limit`` K (:mod:`uwl.lookahead`),
+    and the memory is given what the field itself asked for. A field learnt from slow
+    moves then acts as fast as its plan reaches. 0 applies the field's control. Needs
+    ``h`` and a control for every state axis, as ``hindsight`` does. Not in the thesis."""
     slope_floor: float = 0.0
     """The least output slope ``1 - out²`` the incremental epoch's output delta (5-4)
     uses: a tanh output driven to its asymptote has no gradient left and never learns
@@ -335,6 +342,10 @@ class LearnerConfig:
             raise UwlInputError(f"slope_floor must be in [0, 1), got {self.slope_floor}")
         if not (0.0 < self.target_limit <= 1.0):
             raise UwlInputError(f"target_limit must be in (0, 1], got {self.target_limit}")
+        if isinstance(self.lookahead, bool) or not (
+                isinstance(self.lookahead, int) and self.lookahead >= 0):
+            raise UwlInputError("lookahead must be a whole number of steps >= 0, "
+                                f"got {self.lookahead!r}")
         if self.probe_block < 1:
             raise UwlInputError(f"probe_block must be >= 1, got {self.probe_block}")
         if self.hindsight < 0:

@@ -28,6 +28,7 @@ from uwl.checks import ControlCheck, FloatArray, StateCheck, as_feedback, as_vec
 from uwl.config import LearnerConfig
 from uwl.credit import penalised, salient
 from uwl.errors import UwlInputError
+from uwl.lookahead import plan
 from uwl.measurements import StepMeasurement
 from uwl.memory import Move, TrainingMemory, Update
 from uwl.network import AxisNetworks
@@ -133,6 +134,10 @@ class Learner:
         # what act() found for its state, which observe() is usually given next: the raw
         # bytes of the checked state, its network inputs and its memory cell (if looked up)
         self._acted: tuple[bytes, FloatArray, tuple[int, ...] | None] | None = None
+        # the plan act() made (lookahead): the state's bytes, the plan, the field's control
+        self._planned: tuple[bytes, FloatArray, FloatArray] | None = None
+        self._plans = plant.has_inverse and plant.m >= plant.n and cfg.lookahead > 0
+        self._plan_limit = cfg.target_limit * np.asarray(plant.control_limit, dtype=np.float64)
 
     # -- the two verbs --------------------------------------------------------------------------
     def act(self, x: ArrayLike, explore: bool = True) -> FloatArray:
@@ -163,6 +168,11 @@ class Learner:
         xv = self._check_state("state x", x)
         u = self.scaling(xv)
         y = self._banded(xv, self.networks(u) * self._limit)
+        if self._plans:
+            planned = plan(xv, y, self._field, self.plant, self.config.lookahead,
+                           self._plan_limit)
+            self._planned = (xv.tobytes(), planned, y)
+            y = planned
         if not explore:
             self.prober.cancel()
             return np.asarray(y, dtype=np.float64)
@@ -171,6 +181,19 @@ class Learner:
         if self.selection is not None:
             return self.selection.dither(self.prober.move(cell, y))
         return self.prober.move(cell, y)
+
+    def _field(self, x: FloatArray) -> FloatArray:
+        """The networks' control at ``x``, times K: the field a plan follows."""
+        return np.asarray(self.networks(self.scaling(x)) * self._limit, dtype=np.float64)
+
+    def _asked(self, x: FloatArray, y: FloatArray, credited: FloatArray) -> FloatArray:
+        """What the move is credited as: where ``y`` is the plan act() made at ``x`` and the
+        move is credited as ``y``, the field's own control there (:mod:`uwl.lookahead`)."""
+        planned = self._planned
+        if (planned is None or planned[0] != x.tobytes() or not np.array_equal(y, planned[1])
+                or not np.array_equal(credited, y)):
+            return credited
+        return planned[2]
 
     def _banded(self, x: FloatArray, y: FloatArray) -> FloatArray:
         """``y``, or ``h(x, 0)`` where its move by ``g`` is inside the ``still_band`` and the
@@ -259,7 +282,7 @@ class Learner:
         d = as_feedback(dR, self.config.binary_feedback)
         undo = self._undo(xv, yv, xn) if d < 0 else None
         # asked of the plant before anything changes, as the undo is
-        credited = self._credited(xv, yv, xn)
+        credited = self._asked(xv, yv, self._credited(xv, yv, xn))
         # asked of g before anything changes: a g that is refused leaves the learner as it was
         stopped = self._wall_probe and d == 0 and self._stopped(xv, yv, xn)
         # asked before the memory remembers this move: the window it looks back over

@@ -179,12 +179,15 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "fast one (1500 mm/s, π/2 rad/s, 600 mm/s²) is our assumption.",
         "",
         "The first three columns learn with uwl's default configuration. The last two "
-        "learn with `LearnerConfig(credit_move=\"realised\", target_limit=0.2)`: a move "
-        "that gained, or was clicked for, is stored as the control that makes the move the "
-        "robot made (`h(x, x' - x)`, the estimated move), not the control it asked for, and "
-        "every target is kept within 100 mm per step. On the ideal plant the realised move "
-        "is `y` itself, so there only the target limit differs from the default; the "
-        "realised robot arm's ratios are to that ideal arm.",
+        "learn with `LearnerConfig(credit_move=\"realised\", target_limit=0.2, "
+        "lookahead=5)`: a move that gained, or was clicked for, is stored as the control "
+        "that makes the move the robot made (`h(x, x' - x)`, the estimated move), not the "
+        "control it asked for; every target is kept within 100 mm per step; and the "
+        "learner acts on where its field leads in 5 steps on the plant's model, within the "
+        "same 100 mm, while the memory is given what the field asked for (`uwl.lookahead`). "
+        "On the ideal plant the realised move is `y` itself, so there the target limit and "
+        "the plan differ from the default; the realised robot arm's ratios are to that "
+        "ideal arm.",
         "",
         "### The learner",
         "",
@@ -265,7 +268,8 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
     if realised and ft:
         lines.append(
             f"- **Crediting the realised move.** The fast robot's learner that stores the "
-            f"move the robot made, with its targets within 100 mm, holds the top step for "
+            f"move the robot made, with its targets and its plan within 100 mm, holds the "
+            f"top step for "
             f"{_s(realised['late_walks_top_share'], '', 3)} of the late walks' last steps "
             f"(the default's {_s(fast['late_walks_top_share'], '', 3)}), and is "
             f"{realised['late_distance_error_mm']['median']:.0f} mm from the taught place "
@@ -279,7 +283,7 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
             f"({realised['collisions']} collisions, against {fast['collisions']} and "
             f"{ft['collisions']}). On the ideal plant the same learner's success is "
             f"{follow['ideal-realised']['success_rate']['median']:.2f} (the default's "
-            f"{ideal['success_rate']['median']:.2f}): the limit slows the climb there. "
+            f"{ideal['success_rate']['median']:.2f}). "
             "The targets now point the way the "
             "clicks approved, but the moves the robot makes behind a walker are the "
             "servo's and the person's corners' more than the learner's, and the estimate's "

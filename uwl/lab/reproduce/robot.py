@@ -267,6 +267,9 @@ learnt as little as these on seeds 0 and 1; they run as taught arms, which cost 
 REALISED_TARGET_LIMIT = 0.2
 """``target_limit`` of the ``-realised`` arm: targets of at most 100 mm per step (chosen on
 seeds 100-104 among 1, 0.5, 0.3, 0.2 and 0.1; ``docs/choices.md``)."""
+REALISED_LOOKAHEAD = 5
+"""``lookahead`` of the ``-realised`` arm: it acts on where its field leads in 5 steps, within
+the target limit (chosen on seeds 100-103 among 3, 5, 10 and 20; ``docs/choices.md``)."""
 TAUGHT_ARMS = ("robot-fast-taught", "robot-fast-forward-taught", "robot-fast-reacting-taught",
                "robot-thesis-limits-reacting-taught", "robot-fast-vi11-taught")
 """The arms whose displacement is the taught one, ``y = clip(p* - p̂, ±K)``, in place of the
@@ -383,10 +386,12 @@ def arm_config(arm: str) -> LearnerConfig:
     -------
     LearnerConfig
         uwl's default; for an arm ending ``-realised``, the realised move credited
-        (``credit_move="realised"``) and targets within :data:`REALISED_TARGET_LIMIT` K.
+        (``credit_move="realised"``), targets within :data:`REALISED_TARGET_LIMIT` K and a
+        plan of :data:`REALISED_LOOKAHEAD` steps.
     """
     if arm.endswith("-realised"):
-        return LearnerConfig(credit_move="realised", target_limit=REALISED_TARGET_LIMIT)
+        return LearnerConfig(credit_move="realised", target_limit=REALISED_TARGET_LIMIT,
+                             lookahead=REALISED_LOOKAHEAD)
     return LearnerConfig()
 
 
