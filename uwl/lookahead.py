@@ -49,6 +49,7 @@ def plan(x: FloatArray, y: FloatArray, field: Field, plant: Plant, steps: int,
     FloatArray
         ``h(x, x_steps - x)``, shortened to within ``limit``.
     """
+    # the model by hand, not plant.step: a plant's step may drive a robot, simulated or real
     low, high = plant.bounds()
     z, control = x, y
     for k in range(steps):
