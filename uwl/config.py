@@ -208,6 +208,15 @@ class LearnerConfig:
     uses: a tanh output driven to its asymptote has no gradient left and never learns
     again, whatever its targets; a floor keeps it learning. 0 is the thesis's delta.
     Not in the thesis."""
+    secant_step: bool = False
+    """Size the normalised step (``normalised_step``) on the output neuron's
+    pre-activation: each pattern's step moves it the share the rate asks of the way to
+    ``atanh(target)`` (a target at K is aimed at 0.995 K), where the plain normalised step
+    moves the linearised output that share of the way. The two agree on an output near 0;
+    on a saturated one the plain step, sized by the tanh's tangent, throws the output past
+    its target, often to the other asymptote, and an output network can then swing
+    between its asymptotes from step to step. No effect without ``normalised_step``. Not
+    in the thesis."""
     hold_best: bool = False
     """A move that loses reward from the best reward its walk has reached (above where the
     walk began) gives the state it left, by rule 8-7's comparison, the control that keeps
@@ -428,12 +437,13 @@ class LearnerConfig:
         by blocks of 6 x 6 cells and quiet spells counted per walk (``docs/choices.md``):
         on one peak and on random single-peak preferences it learns faster and on more
         seeds than the default, but one claim of the thesis's protocols that the default
-        keeps (System R corrupts the upper peak) is lost with it, so it is not the
-        default. It also grows excursions where they find nothing, probes afresh at a
-        wall, holds the walk's best reward, probes at once where a walk has lost some of
-        the reward it gained, keeps targets within 0.8 K and the output's slope at least
-        0.05 (``wall_probe``, ``excursion_growth``, ``hold_best``, ``loss_probe``,
-        ``target_limit``, ``slope_floor``).
+        keeps (System A alone fails the single walk to the lower peak) is lost with it,
+        so it is not the default. It also grows excursions where they find nothing,
+        probes afresh at a wall, holds the walk's best reward, probes at once where a
+        walk has lost some of the reward it gained, keeps targets within 0.8 K and the
+        output's slope at least 0.05, and sizes the normalised step by the secant to the
+        target (``wall_probe``, ``excursion_growth``, ``hold_best``, ``loss_probe``,
+        ``target_limit``, ``slope_floor``, ``secant_step``).
 
         Parameters
         ----------
@@ -447,7 +457,8 @@ class LearnerConfig:
         """
         return cls(system=system, hindsight=400, probe_steps=8, probe_block=6,
                    quiet_per_walk=True, wall_probe=True, excursion_growth=True,
-                   hold_best=True, loss_probe=True, target_limit=0.8, slope_floor=0.05)
+                   hold_best=True, loss_probe=True, target_limit=0.8, slope_floor=0.05,
+                   secant_step=True)
 
     @classmethod
     def for_people(cls, credit_weights: tuple[float, ...] = (1.0,), system: System = "AR"
@@ -553,7 +564,7 @@ SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_s
                                      "dither_when", "wall_probe", "excursion_growth",
                                      "excursion_after", "probe_growth", "hold_best",
                                      "target_limit",
-                                     "loss_probe", "still_band")
+                                     "loss_probe", "still_band", "secant_step")
 """The fields of :mod:`uwl.selection` and the later opt-in fields of probing and the
 memory, left out of :meth:`LearnerConfig.to_dict` at their defaults."""
 CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit", "credit_move",

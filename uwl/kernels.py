@@ -21,6 +21,9 @@ from uwl.checks import FloatArray
 
 EPS = 1e-6
 """Keeps the normalised step finite where a tanh output saturates."""
+SECANT_EDGE = 0.995
+"""The secant step aims a target of magnitude 1 (K itself) at this output instead: the
+pre-activation of an output at ±1 is infinite."""
 
 
 @njit(cache=True)
@@ -36,11 +39,17 @@ def _hidden(w1: FloatArray, c1: FloatArray, u: FloatArray, inv: float, j: int,
 
 
 @njit(cache=True)
-def _output(w2: FloatArray, c2: FloatArray, hidden: FloatArray, j: int) -> float:
+def _activation(w2: FloatArray, c2: FloatArray, hidden: FloatArray, j: int) -> float:
+    # the output neuron's pre-activation a, out = tanh(a)
     a = c2[j]
     for h in range(hidden.shape[0]):
         a += w2[j, h] * hidden[h]
-    return math.tanh(a)
+    return float(a)
+
+
+@njit(cache=True)
+def _output(w2: FloatArray, c2: FloatArray, hidden: FloatArray, j: int) -> float:
+    return math.tanh(_activation(w2, c2, hidden, j))
 
 
 @njit(cache=True)
@@ -90,14 +99,19 @@ def weighted_error(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArra
 def pattern_epoch(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray,
                   us: FloatArray, ts: FloatArray, ws: FloatArray, rate: FloatArray,
                   inv: float, normalised: bool, momentum: float, v1: FloatArray,
-                  u1: FloatArray, v2: FloatArray, u2: FloatArray, floor: float = 0.0) -> None:
+                  u1: FloatArray, v2: FloatArray, u2: FloatArray, floor: float = 0.0,
+                  secant: bool = False) -> None:
     """One incremental epoch: a gradient step after every pattern (5-3, 5-4), in place.
 
     Pattern ``i`` descends ``ws_i / 2 (ts_i - out_i)^2`` with axis ``j``'s rate ``rate_j``.
     With ``normalised`` the step is divided by the squared norm of the output's gradient, so
     it corrects the share ``min(rate_j ws_i, 1)`` of the pattern's error. With ``momentum``
     > 0 each change adds μ times the previous change, kept in ``v1, u1, v2, u2`` (the
-    shapes of ``w1, c1, w2, c2``); with 0 they are not touched.
+    shapes of ``w1, c1, w2, c2``); with 0 they are not touched. With ``normalised`` and
+    ``secant`` the share is measured on the output's pre-activation ``a`` rather than on
+    its linearised output: the step moves ``a`` the share ``min(rate_j ws_i, 1)`` of the
+    way to ``atanh(t)`` (to first order in the weights), so a saturated output is never
+    thrown past its target to the other asymptote.
     """
     m, H, n = w1.shape[0], w1.shape[1], w1.shape[2]
     hidden = np.empty(H)
@@ -109,11 +123,22 @@ def pattern_epoch(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray
             uu += u[i] * u[i]
         for j in range(m):
             _hidden(w1, c1, u, inv, j, hidden)
-            out = _output(w2, c2, hidden, j)
+            act = _activation(w2, c2, hidden, j)
+            out = math.tanh(act)
             # the output's slope, at least ``floor``: a tanh driven to its asymptote
             # otherwise has no gradient left and never learns again
             slope = max(1.0 - out * out, floor)
-            d2 = (ts[k, j] - out) * slope * ws[k]          # output delta (5-4)
+            target = ts[k, j]
+            # the slope the normalised step divides by: the tangent's, or the secant's
+            # from the output to its target (the tanh is far from its tangent when
+            # saturated, and a step sized by the tangent overshoots)
+            secant_slope = slope
+            if secant:
+                target = min(max(target, -SECANT_EDGE), SECANT_EDGE)
+                gap = math.atanh(target) - act
+                if abs(gap) > 1e-12:
+                    secant_slope = (target - out) / gap
+            d2 = (target - out) * slope * ws[k]            # output delta (5-4)
             hh = 1.0
             qq = 0.0
             for h in range(H):
@@ -123,7 +148,7 @@ def pattern_epoch(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray
                 qq += q * q
             step = rate[j]
             if normalised:
-                norm = slope * slope * (hh + qq * uu) + EPS
+                norm = slope * secant_slope * (hh + qq * uu) + EPS
                 step = min(rate[j] * ws[k], 1.0) / (ws[k] * norm)
             if momentum > 0.0:
                 for h in range(H):

@@ -87,6 +87,7 @@ class Learner:
                                      cfg.init_scale, self.generator, cfg.output_init_scale)
         self.networks.momentum = cfg.momentum
         self.networks.slope_floor = cfg.slope_floor
+        self.networks.secant = cfg.secant_step
         pattern = cfg.epoch == "pattern"
         norm = cfg.normalised_step
         self.adaptive = AdaptiveThread(cfg.adaptive_limit, cfg.adaptive_beta, pattern, norm)

@@ -66,14 +66,16 @@ _NONE1, _NONE2, _NONE3 = np.zeros(0), np.zeros((0, 0)), np.zeros((0, 0, 0))
 def pattern_epoch(weights: Weights, U: FloatArray, T: FloatArray, w: FloatArray,
                   lr: FloatArray, alpha: float, normalised: bool = False,
                   momentum: float = 0.0, velocity: Weights | None = None,
-                  slope_floor: float = 0.0) -> None:
+                  slope_floor: float = 0.0, secant: bool = False) -> None:
     """One incremental epoch: the weights change after every pattern (5-3), in place.
 
     The arguments are those of :func:`batched_step`; with ``normalised`` each pattern's
     step is divided by the squared norm of the output's gradient, and with ``momentum`` > 0
     each change adds ``momentum`` times the previous one, kept in ``velocity`` (the shapes
     of ``weights``). With ``slope_floor`` > 0 the output's slope ``1 - out²`` in the
-    output delta (5-4) is never below it. The loop is :func:`uwl.kernels.pattern_epoch`.
+    output delta (5-4) is never below it; with ``secant`` (and ``normalised``) the step is
+    sized on the output's pre-activation, by the secant of the tanh to the target. The loop
+    is :func:`uwl.kernels.pattern_epoch`.
     """
     if velocity is None or momentum <= 0.0:
         momentum = 0.0
@@ -81,7 +83,7 @@ def pattern_epoch(weights: Weights, U: FloatArray, T: FloatArray, w: FloatArray,
     w1, c1, w2, c2 = weights
     v1, u1, v2, u2 = velocity
     kernels.pattern_epoch(w1, c1, w2, c2, U, T, w, lr, 1.0 / alpha, normalised, momentum,
-                          v1, u1, v2, u2, slope_floor)
+                          v1, u1, v2, u2, slope_floor, secant)
 
 
 class AxisNetworks:
@@ -126,6 +128,8 @@ class AxisNetworks:
         self.momentum = 0.0
         self.slope_floor = 0.0
         """The least output slope an incremental epoch uses (``LearnerConfig.slope_floor``)."""
+        self.secant = False
+        """Size the normalised step by the secant to the target (``LearnerConfig.secant_step``)."""
         """μ of the heavy-ball step, pattern by pattern only; 0 (the thesis) for none."""
         self.velocity = {k: np.zeros(v.shape) for k, v in self.parameters().items()}
         """The last weight change of each parameter, which momentum carries on."""
@@ -208,7 +212,7 @@ class AxisNetworks:
         kept = [a.copy() for a in (*self._arrays, *(velocity or ()))]
         if pattern_by_pattern:
             pattern_epoch(self._arrays, U, T, weights, rate, self.alpha, normalised,
-                          self.momentum, velocity, self.slope_floor)
+                          self.momentum, velocity, self.slope_floor, self.secant)
         else:
             batched_step(self._arrays, U, T, weights, rate, self.alpha)
         changed = (*self._arrays, *(velocity or ()))
