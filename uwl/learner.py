@@ -290,6 +290,7 @@ class Learner:
         content = self._content(xv, yv, xn, d)
 
         k = self.step
+        probed = self.prober.probing is not None  # the prober forgets it in feedback
         u, cell = self._inputs_and_cell(xv)
         sel = self.selection
         if sel is not None and sel.advantage:
@@ -308,7 +309,8 @@ class Learner:
             self.prober.content_with(cell)
         if self._wall_probe:
             self.prober.blocked(cell if stopped else None)
-        return StepMeasurement(k, yv, d, tuple(updates), len(self.memory), adaptive, reactive)
+        return StepMeasurement(k, yv, d, tuple(updates), len(self.memory), adaptive, reactive,
+                               probed)
 
     # -- inside a step ---------------------------------------------------------------------------
     def _content(self, x: FloatArray, y: FloatArray, x_next: FloatArray, d: float) -> bool:

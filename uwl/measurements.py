@@ -37,6 +37,9 @@ class StepMeasurement:
     """The adaptive thread's error, rate and patterns (5-8, 5-10); NaN if it did not run."""
     reactive: ThreadStep
     """The reactive thread's error, rate and patterns (6-1, 6-2); NaN if it did not run."""
+    probe: bool = False
+    """Whether the move was one the learner's prober chose (:mod:`uwl.probing`), not its
+    field's."""
 
 
 COLUMNS = (

@@ -422,13 +422,13 @@ def test_default_config_probes_after_quiet_steps(social: SocialPositioning) -> N
     x = np.array([1000.0, -1000.0])
     wait = learner.config.exploration_after
     for _ in range(wait - 1):
-        learner.observe(x, [0.0, 0.0], x, 0.0)
+        assert not learner.observe(x, [0.0, 0.0], x, 0.0).probe
     assert np.array_equal(learner.act(x), learner.output([x])[0])   # not quiet long enough
     learner.observe(x, [0.0, 0.0], x, 0.0)
     probe = learner.act(x)
     # the default probe: 0.3 K = 150 mm along the first axis, in place of the output
     assert np.array_equal(probe, [150.0, 0.0])
-    learner.observe(x, probe, x, 0.0)
+    assert learner.observe(x, probe, x, 0.0).probe  # the step says it was a probe
     assert learner.probe_wait(x) == wait  # one direction of four tried: no longer wait yet
 
 

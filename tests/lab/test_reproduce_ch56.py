@@ -139,8 +139,22 @@ def test_the_page_is_written_from_the_summaries(tmp_path: Path) -> None:
 # -- parts checked by hand --------------------------------------------------------------------
 def test_walk_events_by_hand() -> None:
     got = walk_events(np.array([0.0, 1.0, 1.0, 0.5, 1.0, 1.0, 1.0]), 1.0, 3)
-    assert got == {"entries": 2, "exits": 1, "stopped": True, "stop_step": 5}
+    assert got == {"entries": 2, "exits": 1, "stopped": True, "stop_step": 5,
+                   "first_entry_step": 2, "field_stop_step": None}
     assert walk_events(np.array([1.0, 0.0]), 1.0, 1)["stop_step"] is None
+
+
+def test_walk_events_tell_a_probe_from_the_field_by_hand() -> None:
+    # the top reached at step 2; left by the field at step 4 (back at 5), by a probe at
+    # step 7 (back at 8): the field holds the top from step 5, the walk from step 8
+    reward = np.array([0.5, 1.0, 1.0, 0.9, 1.0, 1.0, 0.9, 1.0, 1.0, 1.0])
+    probe = np.zeros(10, dtype=bool)
+    probe[6] = True
+    got = walk_events(reward, 1.0, 3, probe)
+    assert (got["first_entry_step"], got["stop_step"], got["field_stop_step"]) == (2, 8, 5)
+    probe[3] = True  # every exit a probe: the field held it from the first entry
+    assert walk_events(reward, 1.0, 3, probe)["field_stop_step"] == 2
+    assert walk_events(np.zeros(4), 1.0, 2, probe[:4])["first_entry_step"] is None
 
 
 def test_spread_and_representative_by_hand() -> None:

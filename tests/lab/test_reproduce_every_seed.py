@@ -12,7 +12,7 @@ from uwl.lab.reproduce.every_seed import QUICK, RUNS, preference, run
 
 def test_the_protocol_reports_every_run_and_the_page_every_target(tmp_path: Path) -> None:
     out = tmp_path / "every-seed"
-    summary = run(ReproduceOptions(seeds=1, out=out, quick=True, figures=False,
+    summary = run(ReproduceOptions(seeds=1, out=out, quick=True, figures=True,
                                    show_progress=False))
     assert set(summary["table"]) == set(RUNS)
     for entry in summary["table"].values():
@@ -23,12 +23,23 @@ def test_the_protocol_reports_every_run_and_the_page_every_target(tmp_path: Path
     again = run(ReproduceOptions(seeds=1, out=out, quick=True, figures=False,
                                  show_progress=False))
     assert again["table"] == summary["table"]
+    # the single walk, with A, R and A-R, each with its probe-aware steps
+    walk = summary["single_walk"]
+    assert set(walk["metrics"]["systems"]) == {"A", "R", "AR"}
+    for system in walk["metrics"]["systems"].values():
+        assert {"first_entry_step", "field_stop_step", "stop_step"} <= set(system)
+    assert again["single_walk"]["metrics"] == walk["metrics"]
     text = page(summary)
-    assert text.count("| met |") + text.count("| missed |") == 10
+    assert text.count("| met |") + text.count("| missed |") == 12
+    assert "## The single walk" in text
+    old = {k: v for k, v in summary.items() if k != "single_walk"}  # a run from before it
+    assert page(old).count("| met |") + page(old).count("| missed |") == 10
     (out / "summary.json").write_text(json.dumps(summary))
     docs = tmp_path / "docs"
     assert write_page(out, docs).read_text() == text
     assert (docs / "figures" / "every-seed" / "per-seed.png").stat().st_size > 0
+    assert (docs / "figures" / "every-seed" / "single-walk.png").stat().st_size > 0
+    assert "![The single walk](figures/every-seed/single-walk.png)" in text
 
 
 def test_the_random_preferences_are_the_same_for_the_same_seed() -> None:

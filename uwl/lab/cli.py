@@ -131,15 +131,17 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--seeds", type=_positive, default=20, help="seeds (default 20)")
     rep.add_argument("--first-seed", type=_seed, default=0, help="the first seed (default 0)")
     rep.add_argument("--out", type=Path, default=None, help="output folder "
-                     "(default runs/reproduce/NAME, runs/reproduce-uwl/NAME for --variant uwl)")
+                     "(default runs/reproduce/NAME, runs/reproduce-VARIANT/NAME for another "
+                     "--variant)")
     rep.add_argument("--jobs", type=_positive, default=None,
                      help="worker processes (default: the machine's cores)")
     rep.add_argument("--quick", action="store_true",
                      help="a tiny budget that only checks the protocol runs")
     rep.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
-    rep.add_argument("--variant", choices=("thesis", "uwl"), default="thesis",
-                     help="the method: the thesis's as written (default) or uwl's default "
-                     "learner (Chapter 5 and 6 protocols only)")
+    rep.add_argument("--variant", choices=("thesis", "uwl", "hindsight"), default="thesis",
+                     help="the method: the thesis's as written (default), uwl's default "
+                     "learner, or uwl's default with hindsight (Chapter 5 and 6 protocols "
+                     "only)")
 
     cmp = sub.add_parser("compare", help="uwl against linear reward-inaction, TAMER, COACH, "
                          "SAC, PPO and the oracle on one preference")

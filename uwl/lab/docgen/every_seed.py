@@ -8,6 +8,7 @@ and writes ``DOCS_DIR/every-seed.md``.
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -15,6 +16,10 @@ from typing import Any
 from uwl.checkpoint import atomic_write_bytes
 
 FIGURE = "figures/every-seed/per-seed.png"
+WALK_FIGURE = "figures/every-seed/single-walk.png"
+"""The single walk's comparison of A, R and A-R (Fig. 6-13), copied from the run."""
+COMPARISON = "figures/fig6-13-comparison.png"
+"""Where ``ch6-single-walk`` draws that comparison, under its folder."""
 
 
 def _num(v: float | None, digits: int = 2) -> str:
@@ -31,6 +36,83 @@ def _row(name: str, entry: dict[str, Any]) -> str:
             f"{_num(entry['success_p10'])} | {entry['below_0_6']} | "
             f"{entry['competent_by']} of {entry['runs']} | {_num(r['ratio'])} | "
             f"{_num(r['worst'])} |")
+
+
+SYSTEM_NAMES = {"A": "A", "R": "R", "AR": "A-R"}
+
+
+def _median(entry: dict[str, Any]) -> str:
+    v = entry["median"]
+    return "-" if v is None else f"{v:g}"
+
+
+def _single_walk_checks(walk: dict[str, Any], n: int, t: dict[str, Any]
+                        ) -> list[tuple[str, str, str, bool]]:
+    ar = walk["metrics"]["systems"]["AR"]
+    stops = round((ar["stopped_rate"] or 0.0) * n)
+    need = math.ceil(t["single_walk_stops"] * n)
+    step = ar["stop_step"]["median"]
+    return [("single walk: seeds where A-R stops at the lower peak", f"{stops} of {n}",
+             f">= {need} of {n}", stops >= need),
+            ("single walk: A-R's median stop step", "-" if step is None else f"{step:g}",
+             f"<= {t['single_walk_step']}",
+             step is not None and step <= t["single_walk_step"])]
+
+
+def _single_walk_section(walk: dict[str, Any], n: int) -> list[str]:
+    systems = walk["metrics"]["systems"]
+    ratios = walk["metrics"]["retention_ratios"]
+    rows = [f"| {SYSTEM_NAMES[s]} | {round((m['stopped_rate'] or 0.0) * n)} of {n} | "
+            f"{_median(m['stop_step'])} | {_median(m['first_entry_step'])} | "
+            f"{_median(m['field_stop_step'])} | {_num(m['enters_and_leaves_rate'])} |"
+            for s, m in systems.items()]
+    a, ar = systems["A"], systems["AR"]
+    lines = [
+        "## The single walk",
+        "",
+        "The thesis's one walk to the lower peak (`ch6-single-walk`, 6.3) with this "
+        "learner, on the same seeds: 40 walks in the corridor's upper half with System A, "
+        "then one walk of 400 steps from (-700, -1300) mm into the lower half with A, R "
+        "and A-R from the identical state. A walk stops when it holds the top for its "
+        "last 20 steps; its stop step is the step from which it never left the top again. "
+        "Probes leave a top on purpose and are brought back by the field, so the table "
+        "also gives the step from which only probes left it.",
+        "",
+        "| system | stops | stop step (median) | first at the top (median step) | "
+        "left only by probes from (median step) | enters and leaves twice or more |",
+        "| --- | --- | --- | --- | --- | --- |",
+        *rows,
+        "",
+        f"Retention of the upper peak, MSE over A's (median per axis): R "
+        f"[{_num(ratios['R_over_A_x']['median'])}, {_num(ratios['R_over_A_y']['median'])}],"
+        f" A-R [{_num(ratios['AR_over_A_x']['median'])}, "
+        f"{_num(ratios['AR_over_A_y']['median'])}]. The reproduction page's claims for "
+        "the single walk, with this learner: "
+        + "; ".join(f"*{c['claim']}*: {c['verdict']}" for c in walk["claims"]) + ".",
+        "",
+    ]
+    if COMPARISON in walk.get("figures", []):
+        lines += [f"![The single walk]({WALK_FIGURE})", "",
+                  f"Seed {walk['representative_seed']} (the seed whose A-R stop step is "
+                  "nearest the median): outputs, reward and training error of the walk "
+                  "with each system; an x on the reward marks a probe.", ""]
+    held, left = ar["field_stop_step"]["median"], ar["stop_step"]["median"]
+    if held is not None and left is not None and held < left:
+        lines += [
+            f"A-R first reaches the lower top at a median step of "
+            f"{_median(ar['first_entry_step'])} (A: {_median(a['first_entry_step'])}), and "
+            f"its field holds the top from a median step of {held:g} (A: "
+            f"{_median(a['field_stop_step'])}); every exit after that is a probe, which "
+            "falls off the top and is brought back. A top is probed after a quiet spell "
+            "that doubles with each probe round that finds nothing, so probes still leave "
+            "it late in the walk, and a stop that allows no exit comes at a median step of "
+            f"{left:g}, {left - held:g} steps after the field held the top. Without probes "
+            "the walk would stop where its field holds the top, but probes are what find "
+            "it: [choices](choices.md#the-single-walk-the-probes-not-the-field) has the "
+            "single walk with them switched off.",
+            "",
+        ]
+    return lines
 
 
 def draw(summary: dict[str, Any], path: Path) -> Path:
@@ -124,6 +206,9 @@ def page(summary: dict[str, Any]) -> str:
          _num(no_h["success"]["median"]), f">= {t['no_h_median']}",
          no_h["success"]["median"] >= t["no_h_median"]),
     ]
+    walk = summary.get("single_walk")  # absent from a run made before it was measured
+    if walk is not None:
+        checks += _single_walk_checks(walk, n, t)
     lines = [
         "# Every seed, every preference",
         "",
@@ -196,6 +281,7 @@ def page(summary: dict[str, Any]) -> str:
         f"against {_num(la['regret']['ratio'])}x, competent by walk 5 on "
         f"{low['competent_by']} and {la['competent_by']} of {n} seeds.",
         "",
+        *(_single_walk_section(walk, n) if walk is not None else []),
         "## How it was measured",
         "",
         "```bash",
@@ -229,6 +315,11 @@ def write_page(run: Path, docs: Path) -> Path:
     """
     summary = json.loads((run / "summary.json").read_text())
     draw(summary, docs / FIGURE)
+    walk = summary.get("single_walk") or {}
+    if COMPARISON in walk.get("figures", []):
+        target = docs / WALK_FIGURE
+        target.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_bytes(target, (run / "ch6-single-walk" / COMPARISON).read_bytes())
     out = docs / "every-seed.md"
     atomic_write_bytes(out, page(summary).encode())
     return out

@@ -100,9 +100,10 @@ def protocol(name: str) -> Protocol:
 
 VARIANT_PROTOCOLS = ("ch5-one-peak", "ch6-corridor-a", "ch6-single-walk", "ch6-corridor-ar",
                      "ch6-clicks")
-"""The protocols that run either method: ``"thesis"`` (the thesis's method as written) or
-``"uwl"`` (uwl's default learner)."""
-METHODS = ("thesis", "uwl")
+"""The protocols that run any method: ``"thesis"`` (the thesis's method as written),
+``"uwl"`` (uwl's default learner) or ``"hindsight"`` (uwl's default with hindsight,
+:meth:`uwl.config.LearnerConfig.with_hindsight`)."""
+METHODS = ("thesis", "uwl", "hindsight")
 """The methods a protocol of :data:`VARIANT_PROTOCOLS` can run."""
 
 

@@ -325,31 +325,45 @@ def training_mse(learner: Learner) -> np.ndarray:
 
 def single_walk(learner: Learner, plant: SocialPositioning, steps: int, index: int,
                 record: Record) -> dict[str, np.ndarray]:
-    """One walk from :data:`SINGLE_START_MM`, recording outputs, reward and training MSE."""
-    ys, rewards, mses = [], [], []
+    """One walk from :data:`SINGLE_START_MM`, recording outputs, reward, training MSE and
+    which moves were probes."""
+    ys, rewards, mses, probes = [], [], [], []
 
     def trace(step: Step) -> None:
         ys.append(step.y / plant.control_limit)
         rewards.append(step.reward)
         mses.append(training_mse(learner))
+        probes.append(bool(getattr(step.measured, "probe", False)))
 
     run_walk(learner, plant, RewardTeacher(plant.reward), np.asarray(SINGLE_START_MM), steps,
              index, hold=1, record=record, on_step=trace)
-    return {"y": np.array(ys), "reward": np.array(rewards), "mse": np.array(mses)}
+    return {"y": np.array(ys), "reward": np.array(rewards), "mse": np.array(mses),
+            "probe": np.array(probes, dtype=bool)}
 
 
-def walk_events(reward: np.ndarray, top: float, hold: int) -> dict[str, Any]:
+def walk_events(reward: np.ndarray, top: float, hold: int,
+                probe: np.ndarray | None = None) -> dict[str, Any]:
     """Entries into and exits from the top step, whether the walk stopped there (held it for
-    the last ``hold`` steps) and the step from which it stayed (1-based)."""
+    the last ``hold`` steps), the step from which it stayed, the step it first reached the
+    top and, given which moves were probes, the step from which only probes left it (all
+    1-based)."""
     at = np.asarray(reward) >= top
     entries = int(at[0]) + int(np.sum(~at[:-1] & at[1:]))
-    exits = int(np.sum(at[:-1] & ~at[1:]))
+    leaving = np.flatnonzero(at[:-1] & ~at[1:]) + 1  # the moves that left the top
     stopped = held_top(reward, top, hold)
-    stop_step = None
+    stop_step = field_stop_step = None
     if stopped:
         outside = np.flatnonzero(~at)
         stop_step = int(outside[-1] + 2) if len(outside) else 1
-    return {"entries": entries, "exits": exits, "stopped": stopped, "stop_step": stop_step}
+        if probe is not None:
+            # a probe leaves a top on purpose and is brought back: the field held it
+            by_field = [i for i in leaving if not probe[i]]
+            last = int(by_field[-1]) if by_field else 0
+            field_stop_step = last + int(np.argmax(at[last:])) + 1  # the next return
+    first = int(np.argmax(at)) + 1 if at.any() else None
+    return {"entries": entries, "exits": len(leaving), "stopped": stopped,
+            "stop_step": stop_step, "first_entry_step": first,
+            "field_stop_step": field_stop_step}
 
 
 SYSTEMS: tuple[System, ...] = ("A", "R", "AR")
@@ -417,7 +431,7 @@ def single_walk_seed(seed: int, out: Path, budget: Budget, variant: Variant
         trace = single_walk(walker, lower, budget.steps, budget.walks + 1 + i,
                             walk_record)
         traces[system] = trace
-        events = walk_events(trace["reward"], lower.reward_top, budget.hold)
+        events = walk_events(trace["reward"], lower.reward_top, budget.hold, trace["probe"])
         first_in = int(np.argmax(trace["reward"] >= lower.reward_top)) if events["entries"] \
             else None
         per_system[system] = {
@@ -471,6 +485,9 @@ def _single_figures(out: Path, seed: int, budget: Budget) -> list[str]:
         traces: dict[str, dict[str, np.ndarray]] = {
             s: {k: np.asarray(data[f"{s}_{k}"], dtype=np.float64)
                 for k in ("y", "reward", "mse")} for s in SYSTEMS}
+        for s in SYSTEMS:  # traces stored before probes were recorded have none
+            if f"{s}_probe" in data:
+                traces[s]["probe"] = np.asarray(data[f"{s}_probe"], dtype=bool)
     numbers = {"A": ("6-6", "6-7"), "R": ("6-8", "6-9"), "AR": ("6-11", "6-12")}
     labels = ("x (mm)", "y (mm)")
     written = [drawing.plot_walk_comparison(
@@ -505,6 +522,9 @@ def run_single_walk(options: ReproduceOptions, variant: Variant = "thesis") -> d
                                             for r in rows]),
             "entries": spread([r["entries"] for r in rows]),
             "stop_step": spread([r["stop_step"] for r in rows]),
+            # absent from a seed stored before they were measured
+            "first_entry_step": spread([r.get("first_entry_step") for r in rows]),
+            "field_stop_step": spread([r.get("field_stop_step") for r in rows]),
             "retention_mse_x": spread([r["retention_mse"][0] for r in rows]),
             "retention_mse_y": spread([r["retention_mse"][1] for r in rows]),
             "mse_rose_after_first_entry_rate": rate([bool(r["mse_rose_after_first_entry"])
@@ -573,6 +593,10 @@ def run_single_walk(options: ReproduceOptions, variant: Variant = "thesis") -> d
             f"{r['enters_and_leaves_rate']}; A-R stops by step {ar['stop_step']['median']} "
             f"(median)",
             f"retention MSE over A's (median): R {r_ratio}, A-R {ar_ratio}",
+            f"first at the lower top by step (median) A {a['first_entry_step']['median']}, "
+            f"R {r['first_entry_step']['median']}, A-R {ar['first_entry_step']['median']}; "
+            f"left only by probes from step (median) A {a['field_stop_step']['median']}, "
+            f"A-R {ar['field_stop_step']['median']}",
         ],
     }
 

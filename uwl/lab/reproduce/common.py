@@ -27,8 +27,11 @@ from uwl.lab.parallel import map_seeds
 from uwl.progress import progress
 from uwl.walk import WalkProtocol, WalkResult
 
-Variant = Literal["thesis", "uwl"]
-VARIANTS: tuple[Variant, ...] = ("thesis", "uwl")
+Variant = Literal["thesis", "uwl", "hindsight"]
+VARIANTS: tuple[Variant, ...] = ("thesis", "uwl", "hindsight")
+"""The methods the Chapter 5 and 6 protocols run: the thesis's as written
+(:meth:`LearnerConfig.faithful`), uwl's default, and uwl's default with hindsight
+(:meth:`LearnerConfig.with_hindsight`)."""
 T = TypeVar("T")
 
 
@@ -59,10 +62,16 @@ class LabBudget(WalkProtocol):
 
 
 def learner_config(variant: Variant, system: System, binary: bool = False) -> LearnerConfig:
-    """The learner for a variant: the thesis's method as written, or uwl's default."""
+    """The learner for a variant: the thesis's method as written, uwl's default, or uwl's
+    default with hindsight."""
     if variant not in VARIANTS:
         raise UwlInputError(f"variant must be one of {', '.join(VARIANTS)}, got {variant!r}")
-    cfg = LearnerConfig.faithful(system) if variant == "thesis" else LearnerConfig(system=system)
+    if variant == "thesis":
+        cfg = LearnerConfig.faithful(system)
+    elif variant == "hindsight":
+        cfg = LearnerConfig.with_hindsight(system)
+    else:
+        cfg = LearnerConfig(system=system)
     return replace(cfg, binary_feedback=True) if binary else cfg
 
 

@@ -97,13 +97,15 @@ def plot_walk_comparison(traces: Mapping[str, Mapping[str, FloatArray]], path: s
     """Outputs, reward and error of one walk under several systems, step by step (Fig. 6-13).
 
     ``traces[system]`` holds ``"y"`` (T, 2) outputs in units of K, ``"reward"`` (T,) and
-    ``"mse"`` (T, 2), the training set's mean squared error per axis network.
+    ``"mse"`` (T, 2), the training set's mean squared error per axis network; with
+    ``"probe"`` (T,), which moves were probes, those are marked on the reward.
     """
     if not traces:
         raise ValueError("traces is empty")
     fig = new_figure(8.0, 8.0)
     axes = fig.subplots(5, 1, sharex=True, height_ratios=[1, 1, 0.8, 1, 1])
-    names = ["(a) X output / K", "(b) Y output / K", "(c) reward", "(d) MSE, X network",
+    names = ["(a) X output / K", "(b) Y output / K", "(c) reward (x: probes)",
+             "(d) MSE, X network",
              "(e) MSE, Y network"]
     for system, trace in traces.items():
         colour, style = _SYSTEM_STYLE.get(system, ("tab:green", "-"))
@@ -113,6 +115,10 @@ def plot_walk_comparison(traces: Mapping[str, Mapping[str, FloatArray]], path: s
         axes[0].plot(steps, y[:, 0], style, color=colour, linewidth=0.8, label=label)
         axes[1].plot(steps, y[:, 1], style, color=colour, linewidth=0.8)
         axes[2].plot(steps, reward, style, color=colour, linewidth=0.8)
+        if "probe" in trace:
+            probed = np.asarray(trace["probe"], dtype=bool)
+            axes[2].scatter(steps[probed], reward[probed], marker="x", s=10,
+                            color=colour, linewidths=0.7)
         for i in (0, 1):
             col = np.where(mse[:, i] > 0, mse[:, i], np.nan)
             axes[3 + i].plot(steps, col, style, color=colour, linewidth=0.8)

@@ -11,7 +11,9 @@ median alone, on the social positioning plant:
 - the corridor's upper half (``corridor``, y >= 0) and its lower half
   (``corridor-lower``): the same walks with A-R, A and the oracle;
 - random single-peak preferences, drawn by :func:`plants.preference.random_single_peak`
-  from ``preference_seed``, one learner seed each.
+  from ``preference_seed``, one learner seed each;
+- the thesis's single walk to the lower peak (``ch6-single-walk``) on the same seeds, with
+  A, R and A-R from the identical state after 40 upper walks.
 
 Per run: success over walks 2-40, the walk after which 9 of the next 10 succeed
 (competence), and the regret of walks 6-40 against the oracle's on the same starts.
@@ -19,7 +21,7 @@ Per run: success over walks 2-40, the walk after which 9 of the next 10 succeed
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
 from typing import Any, ClassVar
@@ -51,7 +53,8 @@ from uwl.walk import run_walks, success_rate
 REGRET_FROM = 6
 """Regret counts from walk 6: "within 2x of the oracle's after walk 5"."""
 TARGETS = {"regret_ratio": 2.0, "worst_regret_ratio": 4.0, "competent_by": 5,
-           "preferences_median": 0.95, "preferences_p10": 0.85, "no_h_median": 0.9}
+           "preferences_median": 0.95, "preferences_p10": 0.85, "no_h_median": 0.9,
+           "single_walk_stops": 0.9, "single_walk_step": 300}
 """The targets the page checks, set before the runs."""
 RUNS = ("one-peak/AR", "one-peak/A", "one-peak/AR-no-h", "corridor/AR", "corridor/A",
         "corridor-lower/AR", "corridor-lower/A")
@@ -214,6 +217,29 @@ def summarise_runs(runs: list[dict[str, Any]], by: int = 5) -> dict[str, Any]:
             "runs": len(runs)}
 
 
+def single_walk(options: ReproduceOptions) -> dict[str, Any]:
+    """``ch6-single-walk`` with uwl's learner with hindsight on the options' seeds, into
+    ``OUT/ch6-single-walk``.
+
+    Parameters
+    ----------
+    options
+        The every-seed run's options.
+
+    Returns
+    -------
+    dict
+        The protocol's metrics, claims, timing, its figures (paths under
+        ``OUT/ch6-single-walk``) and the seed they show.
+    """
+    from uwl.lab.reproduce.ch6 import run_single_walk
+
+    walk = run_single_walk(replace(options, out=options.out / "ch6-single-walk"),
+                           variant="hindsight")
+    return {key: walk[key] for key in ("metrics", "claims", "timing", "figures",
+                                       "representative_seed")}
+
+
 def run(options: ReproduceOptions) -> dict[str, Any]:
     """Run ``every-seed`` over the options' seeds; returns the summary."""
     clock = Clock()
@@ -234,6 +260,7 @@ def run(options: ReproduceOptions) -> dict[str, Any]:
     prefs["regret"] = _ratio([p["AR"] for p in per_pref], [p["oracle"] for p in per_pref])
     prefs["peaks"] = [p["peak"] for p in per_pref]
     ar, pr = table["one-peak/AR"], prefs
+    walk = single_walk(options)
     return {
         "budget": budget.to_json(),
         "seeds": list(seeds),
@@ -241,8 +268,10 @@ def run(options: ReproduceOptions) -> dict[str, Any]:
         "targets": TARGETS,
         "table": table,
         "preferences": prefs,
+        "single_walk": walk,
         "timing": {**clock.stop(options.jobs),
-                   "cpu_s": round(sum(m["cpu_s"] for m in per_seed), 1)},
+                   "cpu_s": round(sum(m["cpu_s"] for m in per_seed), 1),
+                   "single_walk_cpu_s": walk["timing"]["cpu_s"]},
         "headline": [
             f"every-seed: one-peak A-R lowest success over walks 2-40 "
             f"{min(ar['success_2_on'])}, regret after walk 5 {ar['regret']['ratio']}x the "
