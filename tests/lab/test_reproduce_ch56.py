@@ -152,8 +152,15 @@ def test_walk_events_tell_a_probe_from_the_field_by_hand() -> None:
     probe[6] = True
     got = walk_events(reward, 1.0, 3, probe)
     assert (got["first_entry_step"], got["stop_step"], got["field_stop_step"]) == (2, 8, 5)
+    assert got["stopped_but_probes"]
     probe[3] = True  # every exit a probe: the field held it from the first entry
     assert walk_events(reward, 1.0, 3, probe)["field_stop_step"] == 2
+    # a probe in the last 4 steps (at step 7, back at 8): stopped but for probes, not
+    # stopped; left by the field there instead, neither
+    assert walk_events(reward, 1.0, 4, probe)["stopped_but_probes"]
+    assert not walk_events(reward, 1.0, 4, probe)["stopped"]
+    probe[6] = False
+    assert not walk_events(reward, 1.0, 4, probe)["stopped_but_probes"]
     assert walk_events(np.zeros(4), 1.0, 2, probe[:4])["first_entry_step"] is None
 
 

@@ -46,6 +46,10 @@ def _median(entry: dict[str, Any]) -> str:
     return "-" if v is None else f"{v:g}"
 
 
+def _share(rate: float | None, n: int) -> str:
+    return "-" if rate is None else f"{round(rate * n)} of {n}"
+
+
 def _single_walk_checks(walk: dict[str, Any], n: int, t: dict[str, Any]
                         ) -> list[tuple[str, str, str, bool]]:
     ar = walk["metrics"]["systems"]["AR"]
@@ -63,6 +67,7 @@ def _single_walk_section(walk: dict[str, Any], n: int) -> list[str]:
     systems = walk["metrics"]["systems"]
     ratios = walk["metrics"]["retention_ratios"]
     rows = [f"| {SYSTEM_NAMES[s]} | {round((m['stopped_rate'] or 0.0) * n)} of {n} | "
+            f"{_share(m.get('stopped_but_probes_rate'), n)} | "
             f"{_median(m['stop_step'])} | {_median(m['first_entry_step'])} | "
             f"{_median(m['field_stop_step'])} | {_num(m['enters_and_leaves_rate'])} |"
             for s, m in systems.items()]
@@ -76,11 +81,13 @@ def _single_walk_section(walk: dict[str, Any], n: int) -> list[str]:
         "and A-R from the identical state. A walk stops when it holds the top for its "
         "last 20 steps; its stop step is the step from which it never left the top again. "
         "Probes leave a top on purpose and are brought back by the field, so the table "
-        "also gives the step from which only probes left it.",
+        "also gives the step from which only probes left it, and the walks that held the "
+        "top for their last 20 steps but for probes.",
         "",
-        "| system | stops | stop step (median) | first at the top (median step) | "
-        "left only by probes from (median step) | enters and leaves twice or more |",
-        "| --- | --- | --- | --- | --- | --- |",
+        "| system | stops | stops but for probes | stop step (median) | first at the top "
+        "(median step) | left only by probes from (median step) | enters and leaves twice "
+        "or more |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
         *rows,
         "",
         f"Retention of the upper peak, MSE over A's (median per axis): R "
@@ -106,7 +113,10 @@ def _single_walk_section(walk: dict[str, Any], n: int) -> list[str]:
             "falls off the top and is brought back. A top is probed after a quiet spell "
             "that doubles with each probe round that finds nothing, so probes still leave "
             "it late in the walk, and a stop that allows no exit comes at a median step of "
-            f"{left:g}, {left - held:g} steps after the field held the top. Without probes "
+            f"{left:g}, {left - held:g} steps after the field held the top. Counting a "
+            "walk whose last 20 steps leave the top by probes only as stopped, A-R stops "
+            f"on {_share(ar.get('stopped_but_probes_rate'), n)} seeds (A: "
+            f"{_share(a.get('stopped_but_probes_rate'), n)}). Without probes "
             "the walk would stop where its field holds the top, but probes are what find "
             "it: [choices](choices.md#the-single-walk-the-probes-not-the-field) has the "
             "single walk with them switched off.",

@@ -346,24 +346,31 @@ def walk_events(reward: np.ndarray, top: float, hold: int,
     """Entries into and exits from the top step, whether the walk stopped there (held it for
     the last ``hold`` steps), the step from which it stayed, the step it first reached the
     top and, given which moves were probes, the step from which only probes left it (all
-    1-based)."""
+    1-based), and whether it held the top for its last ``hold`` steps but for probes."""
     at = np.asarray(reward) >= top
     entries = int(at[0]) + int(np.sum(~at[:-1] & at[1:]))
     leaving = np.flatnonzero(at[:-1] & ~at[1:]) + 1  # the moves that left the top
     stopped = held_top(reward, top, hold)
-    stop_step = field_stop_step = None
+    stop_step = field_stop_step = held_from = None
     if stopped:
         outside = np.flatnonzero(~at)
         stop_step = int(outside[-1] + 2) if len(outside) else 1
-        if probe is not None:
-            # a probe leaves a top on purpose and is brought back: the field held it
-            by_field = [i for i in leaving if not probe[i]]
-            last = int(by_field[-1]) if by_field else 0
-            field_stop_step = last + int(np.argmax(at[last:])) + 1  # the next return
+    if probe is not None and len(at) and at[-1]:
+        # a probe leaves a top on purpose and is brought back: the field held it from the
+        # first return after the field's own last exit
+        by_field = [i for i in leaving if not probe[i]]
+        last = int(by_field[-1]) if by_field else 0
+        held_from = last + int(np.argmax(at[last:])) + 1
+        field_stop_step = held_from if stopped else None
     first = int(np.argmax(at)) + 1 if at.any() else None
-    return {"entries": entries, "exits": len(leaving), "stopped": stopped,
-            "stop_step": stop_step, "first_entry_step": first,
-            "field_stop_step": field_stop_step}
+    events = {"entries": entries, "exits": len(leaving), "stopped": stopped,
+              "stop_step": stop_step, "first_entry_step": first,
+              "field_stop_step": field_stop_step}
+    if probe is not None:
+        # the field held the top through the last hold steps, whatever probes did
+        events["stopped_but_probes"] = held_from is not None and \
+            held_from <= len(at) - hold + 1
+    return events
 
 
 SYSTEMS: tuple[System, ...] = ("A", "R", "AR")
@@ -518,6 +525,8 @@ def run_single_walk(options: ReproduceOptions, variant: Variant = "thesis") -> d
         rows = [m[s] for m in per_seed]
         systems[s] = {
             "stopped_rate": rate([r["stopped"] for r in rows]),
+            "stopped_but_probes_rate": rate([r["stopped_but_probes"] for r in rows
+                                             if "stopped_but_probes" in r]),
             "enters_and_leaves_rate": rate([r["entries"] >= 2 and r["exits"] >= 2
                                             for r in rows]),
             "entries": spread([r["entries"] for r in rows]),
