@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from uwl.lab.docgen.every_seed import page, write_page
-from uwl.lab.reproduce import ReproduceOptions
+from uwl.lab.docgen.every_seed import load_protocols, page, write_page
+from uwl.lab.reproduce import ReproduceOptions, reproduce
 from uwl.lab.reproduce.every_seed import QUICK, RUNS, preference, run
 
 
@@ -45,3 +45,21 @@ def test_the_protocol_reports_every_run_and_the_page_every_target(tmp_path: Path
 def test_the_random_preferences_are_the_same_for_the_same_seed() -> None:
     a, b = preference(3, QUICK), preference(3, QUICK)
     assert a == b and a != preference(4, QUICK)
+
+
+def test_the_page_shows_the_thesis_protocols_run_with_this_learner(tmp_path: Path) -> None:
+    out = tmp_path / "every-seed"
+    summary = run(ReproduceOptions(seeds=1, out=out, quick=True, figures=False,
+                                   show_progress=False))
+    protocols = tmp_path / "hindsight"
+    done = reproduce("ch5-one-peak", ReproduceOptions(seeds=1, out=protocols / "ch5-one-peak",
+                                                      quick=True, figures=False,
+                                                      show_progress=False), "hindsight")
+    assert done["variant"] == "hindsight"
+    found = load_protocols(protocols)
+    assert list(found) == ["ch5-one-peak"]
+    text = page(summary, [found])
+    assert "## The thesis's protocols with this learner" in text
+    for claim in done["claims"]:
+        assert claim["claim"] in text
+    assert "## The thesis's protocols" not in page(summary)

@@ -1,8 +1,10 @@
 """Write ``docs/every-seed.md`` from a run of ``uwl reproduce every-seed``.
 
-Run it as ``python -m uwl.lab.docgen.every_seed RUN_DIR [DOCS_DIR]``: it reads
-``RUN_DIR/summary.json``, draws the per-seed figure into ``DOCS_DIR/figures/every-seed/``
-and writes ``DOCS_DIR/every-seed.md``.
+Run it as ``python -m uwl.lab.docgen.every_seed RUN_DIR [DOCS_DIR [PROTOCOL_DIR ...]]``: it
+reads ``RUN_DIR/summary.json``, draws the per-seed figure into
+``DOCS_DIR/figures/every-seed/`` and writes ``DOCS_DIR/every-seed.md``; each
+``PROTOCOL_DIR`` (the thesis's Chapter 5-6 protocols run with ``--variant hindsight``, one
+folder per set of seeds) adds its claims.
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -173,13 +176,72 @@ def draw(summary: dict[str, Any], path: Path) -> Path:
     return path
 
 
-def page(summary: dict[str, Any]) -> str:
+def _protocol_lines(protocols: Sequence[dict[str, dict[str, Any]]]) -> list[str]:
+    """The thesis's Chapter 5-6 protocols run with this learner (``--variant hindsight``):
+    each claim's measure and verdict on each set of seeds."""
+    from uwl.lab.docgen.reproduction import ORDER, _claims_rows
+
+    sets = [found for found in protocols if found]
+    if not sets:
+        return []
+    header = ["protocol", "claim", "the thesis"]
+    for found in sets:
+        first = next(iter(found.values()))["seeds"]
+        header += [f"seeds {first[0]}-{first[-1]}", "verdict"]
+    rows = []
+    for name in ORDER:
+        if name not in sets[0]:
+            continue
+        base = _claims_rows(sets[0][name])
+        extra = [_claims_rows(found[name]) if name in found else [] for found in sets[1:]]
+        for i, row in enumerate(base):
+            cells = [f"`{name}`", *row]
+            for more in extra:
+                cells += more[i][2:4] if i < len(more) else ["-", "-"]
+            rows.append(cells)
+    table = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
+    table += ["| " + " | ".join(c.replace("|", "/") for c in r) + " |" for r in rows]
+    return ["## The thesis's protocols with this learner", "",
+            "The five Chapter 5-6 protocols of the [reproduction](reproduction.md) page, run "
+            "with `--variant hindsight` (this learner in place of uwl's default); the "
+            "reproduction page has the thesis's method and uwl's default on the same "
+            "protocols.", "", *table, ""]
+
+
+def load_protocols(folder: Path) -> dict[str, dict[str, Any]]:
+    """The protocol summaries a ``--variant hindsight`` run wrote under ``folder``.
+
+    Parameters
+    ----------
+    folder
+        Holds ``NAME/summary.json`` for the protocols that were run.
+
+    Returns
+    -------
+    dict
+        Each summary found, by protocol name.
+    """
+    from uwl.lab.docgen.reproduction import ORDER
+
+    found = {}
+    for name in ORDER:
+        path = folder / name / "summary.json"
+        if path.is_file():
+            found[name] = json.loads(path.read_text())
+    return found
+
+
+def page(summary: dict[str, Any],
+         protocols: Sequence[dict[str, dict[str, Any]]] = ()) -> str:
     """The page's Markdown.
 
     Parameters
     ----------
     summary
         The protocol's summary.
+    protocols
+        Summaries of the thesis's protocols run with this learner, one mapping of
+        protocol name to summary per set of seeds (:func:`load_protocols`).
 
     Returns
     -------
@@ -292,12 +354,19 @@ def page(summary: dict[str, Any]) -> str:
         f"{low['competent_by']} and {la['competent_by']} of {n} seeds.",
         "",
         *(_single_walk_section(walk, n) if walk is not None else []),
+        *_protocol_lines(protocols),
         "## How it was measured",
         "",
         "```bash",
         f"uwl reproduce every-seed --seeds {n} --first-seed {seeds[0]} --jobs 2 "
         "--out runs/reproduce/every-seed",
-        "python -m uwl.lab.docgen.every_seed runs/reproduce/every-seed docs",
+        *(["python -m uwl.lab.docgen.reproduction --run --variant hindsight --seeds 20 "
+           "--runs runs/reproduce-hindsight",
+           "python -m uwl.lab.docgen.reproduction --run --variant hindsight --seeds 20 "
+           "--first-seed 100 --runs runs/reproduce-hindsight-100",
+           "python -m uwl.lab.docgen.every_seed runs/reproduce/every-seed docs "
+           "runs/reproduce-hindsight runs/reproduce-hindsight-100"] if protocols else
+          ["python -m uwl.lab.docgen.every_seed runs/reproduce/every-seed docs"]),
         "```",
         "",
         f"It took {summary['timing']['wall_s']} s on {summary['timing']['jobs']} workers "
@@ -308,7 +377,7 @@ def page(summary: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_page(run: Path, docs: Path) -> Path:
+def write_page(run: Path, docs: Path, protocol_runs: Sequence[Path] = ()) -> Path:
     """Write the page and its figure from a run folder's ``summary.json``.
 
     Parameters
@@ -317,6 +386,9 @@ def write_page(run: Path, docs: Path) -> Path:
         The folder ``uwl reproduce every-seed --out`` wrote.
     docs
         The documentation folder.
+    protocol_runs
+        Folders of the thesis's protocols run with ``--variant hindsight``, one per set
+        of seeds; their claims get a section of their own.
 
     Returns
     -------
@@ -331,9 +403,11 @@ def write_page(run: Path, docs: Path) -> Path:
         target.parent.mkdir(parents=True, exist_ok=True)
         atomic_write_bytes(target, (run / "ch6-single-walk" / COMPARISON).read_bytes())
     out = docs / "every-seed.md"
-    atomic_write_bytes(out, page(summary).encode())
+    protocols = [load_protocols(folder) for folder in protocol_runs]
+    atomic_write_bytes(out, page(summary, protocols).encode())
     return out
 
 
 if __name__ == "__main__":  # pragma: no cover - a command line
-    print(write_page(Path(sys.argv[1]), Path(sys.argv[2] if len(sys.argv) > 2 else "docs")))
+    print(write_page(Path(sys.argv[1]), Path(sys.argv[2] if len(sys.argv) > 2 else "docs"),
+                     [Path(p) for p in sys.argv[3:]]))
