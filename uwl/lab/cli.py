@@ -123,7 +123,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--vs", choices=("sac",), default=None,
                        help="also time a general RL learner side by side on the same plant")
 
-    from uwl.lab.reproduce import PROTOCOLS
+    from uwl.lab.reproduce import METHODS, PROTOCOLS
 
     rep = sub.add_parser("reproduce", help="run one of the thesis's experiments over seeds")
     rep.add_argument("name", choices=sorted(PROTOCOLS), metavar="NAME",
@@ -138,7 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--quick", action="store_true",
                      help="a tiny budget that only checks the protocol runs")
     rep.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
-    rep.add_argument("--variant", choices=("thesis", "uwl", "hindsight"), default="thesis",
+    rep.add_argument("--variant", choices=METHODS, default="thesis",
                      help="the method: the thesis's as written (default), uwl's default "
                      "learner, or uwl's default with hindsight (Chapter 5 and 6 protocols "
                      "only)")

@@ -69,7 +69,7 @@ def _single_walk_checks(walk: dict[str, Any], n: int, t: dict[str, Any]
 def _single_walk_section(walk: dict[str, Any], n: int) -> list[str]:
     systems = walk["metrics"]["systems"]
     ratios = walk["metrics"]["retention_ratios"]
-    rows = [f"| {SYSTEM_NAMES[s]} | {round((m['stopped_rate'] or 0.0) * n)} of {n} | "
+    rows = [f"| {SYSTEM_NAMES[s]} | {_share(m['stopped_rate'], n)} | "
             f"{_share(m.get('stopped_but_probes_rate'), n)} | "
             f"{_median(m['stop_step'])} | {_median(m['first_entry_step'])} | "
             f"{_median(m['field_stop_step'])} | {_num(m['enters_and_leaves_rate'])} |"
@@ -179,7 +179,7 @@ def draw(summary: dict[str, Any], path: Path) -> Path:
 def _protocol_lines(protocols: Sequence[dict[str, dict[str, Any]]]) -> list[str]:
     """The thesis's Chapter 5-6 protocols run with this learner (``--variant hindsight``):
     each claim's measure and verdict on each set of seeds."""
-    from uwl.lab.docgen.reproduction import ORDER, _claims_rows
+    from uwl.lab.docgen.reproduction import ORDER, _claims_rows, _table
 
     sets = [found for found in protocols if found]
     if not sets:
@@ -199,13 +199,11 @@ def _protocol_lines(protocols: Sequence[dict[str, dict[str, Any]]]) -> list[str]
             for more in extra:
                 cells += more[i][2:4] if i < len(more) else ["-", "-"]
             rows.append(cells)
-    table = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
-    table += ["| " + " | ".join(c.replace("|", "/") for c in r) + " |" for r in rows]
     return ["## The thesis's protocols with this learner", "",
             "The five Chapter 5-6 protocols of the [reproduction](reproduction.md) page, run "
             "with `--variant hindsight` (this learner in place of uwl's default); the "
             "reproduction page has the thesis's method and uwl's default on the same "
-            "protocols.", "", *table, ""]
+            "protocols.", "", *_table(rows, header), ""]
 
 
 def load_protocols(folder: Path) -> dict[str, dict[str, Any]]:
@@ -221,14 +219,9 @@ def load_protocols(folder: Path) -> dict[str, dict[str, Any]]:
     dict
         Each summary found, by protocol name.
     """
-    from uwl.lab.docgen.reproduction import ORDER
+    from uwl.lab.docgen.reproduction import ORDER, _load
 
-    found = {}
-    for name in ORDER:
-        path = folder / name / "summary.json"
-        if path.is_file():
-            found[name] = json.loads(path.read_text())
-    return found
+    return {name: found for name in ORDER if (found := _load(folder, name)) is not None}
 
 
 def page(summary: dict[str, Any],

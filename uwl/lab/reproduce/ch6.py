@@ -439,8 +439,8 @@ def single_walk_seed(seed: int, out: Path, budget: Budget, variant: Variant
                             walk_record)
         traces[system] = trace
         events = walk_events(trace["reward"], lower.reward_top, budget.hold, trace["probe"])
-        first_in = int(np.argmax(trace["reward"] >= lower.reward_top)) if events["entries"] \
-            else None
+        first_in = None if events["first_entry_step"] is None else \
+            events["first_entry_step"] - 1
         per_system[system] = {
             **events,
             "final_reward": round(float(trace["reward"][-1]), 6),
