@@ -28,7 +28,10 @@ CREDIT_MOVES: tuple[str, ...] = ("applied", "realised")
 class LearnerConfig:
     """How a :class:`uwl.learner.Learner` learns.
 
-    Systems A, R and A-R (6.3) are three values of ``system`` for one learner.
+    Systems A, R and A-R (6.3) are three values of ``system`` for one learner. The defaults
+    are uwl's learner: the thesis's threads with normalised steps, probes and hindsight
+    (``docs/choices.md``); :meth:`faithful` is the thesis's method as written and
+    :meth:`without_hindsight` the default without hindsight and the rules that came with it.
     """
 
     system: System = "AR"
@@ -164,11 +167,11 @@ class LearnerConfig:
     probe grows by this factor; a probe that found better (ΔR > 0) resets it."""
     exploration_max_wait: int = 400
     """The longest quiet wait between probes."""
-    quiet_per_walk: bool = False
+    quiet_per_walk: bool = True
     """A quiet spell is counted within a walk: :meth:`uwl.learner.Learner.begin_walk` ends
     it, so the quiet at the end of one walk does not make the next walk's first move a
     probe. ``False`` counts it across walks. Not in the thesis."""
-    probe_steps: int = 1
+    probe_steps: int = 8
     """Steps a probe is held for, an excursion: the same move again while no feedback
     comes, ended by the first ΔR (found better or worse) or after this many steps. On a
     flat area a one-step probe is pulled back by the field at once; an excursion goes
@@ -180,18 +183,18 @@ class LearnerConfig:
     gained reward, probes there move this share of the last round's size: a top smaller
     than a probe is then found, and a probe from a top stays on it. 1 keeps the size.
     Not in the thesis."""
-    probe_block: int = 1
+    probe_block: int = 6
     """Memory cells per side of the blocks that share a probe wait: a probe round that
     found nothing makes the whole block wait longer, so that a top step spread over many
     cells is not probed afresh in each. 1 gives every cell its own wait. Not in the thesis."""
-    wall_probe: bool = False
+    wall_probe: bool = True
     """A move the plant did not make is a wall: where the plant's model ``g`` says the
     state moves at least a quarter of a memory cell and it moved less than half as far
     along that way, the probe wait of the state's block starts afresh and the walk counts
     as having gained no reward yet, so the next probe is an excursion away from the wall.
     Without it, a field that drives the state into a wall from a flat area holds it there
     once the block's wait has backed off to its longest. Not in the thesis."""
-    target_limit: float = 1.0
+    target_limit: float = 0.8
     """Every target the memory is given is clipped to this share of K: below 1 the
     networks' tanh outputs are never asked for their asymptote, where they no longer
     learn, so that a field learnt fast in one place can still be turned in another.
@@ -203,12 +206,12 @@ class LearnerConfig:
     and the memory is given what the field itself asked for. A field learnt from slow
     moves then acts as fast as its plan reaches. 0 applies the field's control. Needs
     ``h`` and a control for every state axis, as ``hindsight`` does. Not in the thesis."""
-    slope_floor: float = 0.0
+    slope_floor: float = 0.05
     """The least output slope ``1 - out²`` the incremental epoch's output delta (5-4)
     uses: a tanh output driven to its asymptote has no gradient left and never learns
     again, whatever its targets; a floor keeps it learning. 0 is the thesis's delta.
     Not in the thesis."""
-    secant_step: bool = False
+    secant_step: bool = True
     """Size the normalised step (``normalised_step``) on the output neuron's
     pre-activation: each pattern's step moves it the share the rate asks of the way to
     ``atanh(target)`` (a target at K is aimed at 0.995 K), where the plain normalised step
@@ -217,7 +220,7 @@ class LearnerConfig:
     its target, often to the other asymptote, and an output network can then swing
     between its asymptotes from step to step. No effect without ``normalised_step``. Not
     in the thesis."""
-    hold_best: bool = False
+    hold_best: bool = True
     """A move that loses reward from the best reward its walk has reached (above where the
     walk began) gives the state it left, by rule 8-7's comparison, the control that keeps
     it there, ``h(x, 0)`` (:meth:`uwl.memory.TrainingMemory.hold`): a top step narrower
@@ -231,7 +234,7 @@ class LearnerConfig:
     robot that looks settled credits that creep. Where no cell's target is held the field
     is the networks' extrapolation and is applied as it is. Needs ``h``; 0 (the thesis)
     applies every control as it is. Not in the thesis."""
-    loss_probe: bool = False
+    loss_probe: bool = True
     """While a walk is below the best reward it has reached (it gained and then lost
     some), the probe wait of its state is the shortest, whatever its block's back-off: a
     walk that crept off a flat top is then one probe from it, where the back-off earned
@@ -245,21 +248,21 @@ class LearnerConfig:
     a plateau one reward step below a top and wider than a probe is left by a larger
     step, where probes of one size would back the block off until its wait outlasts a
     walk and it is never probed again. From a top such a probe falls off in one step and
-    is undone, as a smaller one is. 0: probes keep their size. Measured and not in
-    :meth:`with_hindsight` (``docs/choices.md``). Not in the thesis."""
+    is undone, as a smaller one is. 0: probes keep their size. Measured and not in uwl's
+    default (``docs/choices.md``). Not in the thesis."""
     excursion_after: int = 0
     """With ``probe_steps > 1``, a probe from a block whose probe rounds found nothing this
     many times is an excursion too, even once the walk has gained reward: a plateau one
     reward step below a top and wider than a probe is crossed, where single probes would
     back the block off until its wait outlasts a walk and it is never probed again. 0:
-    excursions only while the walk has gained nothing. Measured and not in
-    :meth:`with_hindsight`: on a top that is itself a plateau an excursion crosses it and
-    falls off (``docs/choices.md``). Not in the thesis."""
-    excursion_growth: bool = False
+    excursions only while the walk has gained nothing. Measured and not in uwl's default:
+    on a top that is itself a plateau an excursion crosses it and falls off
+    (``docs/choices.md``). Not in the thesis."""
+    excursion_growth: bool = True
     """An excursion (``probe_steps > 1``) is held for one more ``probe_steps`` for each
     probe round that found nothing in its block, up to four times ``probe_steps``: a flat
     area wider than one excursion is crossed by the later ones. Not in the thesis."""
-    hindsight: int = 0
+    hindsight: int = 400
     """How many of the walk's last moves are looked back on when its reward rises: each
     state ``x_j`` passed on the way gets, by rule 8-6's comparison, the control that goes
     from ``x_j`` straight to the state where the reward rose (``h``, clipped to K) with
@@ -427,38 +430,45 @@ class LearnerConfig:
         """
         return cls(system=system, adaptive_limit=constants.FAITHFUL_ADAPTIVE_LIMIT,
                    normalised_step=False, exploration=0.0, replace_ties=False,
-                   hindsight=0, probe_block=1, probe_steps=1, reverse_undo=False,
-                   quiet_per_walk=False,
-                   init_scale=constants.FAITHFUL_INIT_SCALE, output_init_scale=None)
+                   reverse_undo=False, init_scale=constants.FAITHFUL_INIT_SCALE,
+                   output_init_scale=None, **HINDSIGHT_OFF)
 
     @classmethod
-    def with_hindsight(cls, system: System = "AR") -> LearnerConfig:
-        """uwl's default with hindsight, excursions from a flat area, probe waits shared
-        by blocks of 6 x 6 cells and quiet spells counted per walk (``docs/choices.md``):
-        on one peak and on random single-peak preferences it learns faster and on more
-        seeds than the default, but one claim of the thesis's protocols that the default
-        keeps (System A alone fails the single walk to the lower peak) is lost with it,
-        so it is not the default. It also grows excursions where they find nothing,
-        probes afresh at a wall, holds the walk's best reward, probes at once where a
-        walk has lost some of the reward it gained, keeps targets within 0.8 K and the
-        output's slope at least 0.05, and sizes the normalised step by the secant to the
-        target (``wall_probe``, ``excursion_growth``, ``hold_best``, ``loss_probe``,
-        ``target_limit``, ``slope_floor``, ``secant_step``).
+    def without_hindsight(cls, system: System = "AR") -> LearnerConfig:
+        """uwl's default without hindsight and the probing and memory rules that came with
+        it (:data:`HINDSIGHT_OFF`): rules 8-6 and 8-7 on the moves taken, one-step probes
+        with a wait per cell, targets whole and the plain normalised step. It learns one
+        peak on the median seed but not on every seed (``docs/every-seed.md``); kept to
+        measure what hindsight adds, and for the plants whose settings were chosen on it.
 
         Parameters
         ----------
         system
-            ``"A"``, ``"R"`` or ``"AR"``.
+            The threads that run: ``"A"``, ``"R"`` or ``"AR"``.
 
         Returns
         -------
         LearnerConfig
-            That configuration.
+            The default with :data:`HINDSIGHT_OFF` applied.
         """
-        return cls(system=system, hindsight=400, probe_steps=8, probe_block=6,
-                   quiet_per_walk=True, wall_probe=True, excursion_growth=True,
-                   hold_best=True, loss_probe=True, target_limit=0.8, slope_floor=0.05,
-                   secant_step=True)
+        return cls(system=system, **HINDSIGHT_OFF)
+
+    @classmethod
+    def with_hindsight(cls, system: System = "AR") -> LearnerConfig:
+        """uwl's default, which has hindsight, under the name it had before it was the
+        default.
+
+        Parameters
+        ----------
+        system
+            System A, R or A-R: ``"A"``, ``"R"`` or ``"AR"``.
+
+        Returns
+        -------
+        LearnerConfig
+            ``LearnerConfig(system=system)``.
+        """
+        return cls(system=system)
 
     @classmethod
     def for_people(cls, credit_weights: tuple[float, ...] = (1.0,), system: System = "AR"
@@ -482,8 +492,12 @@ class LearnerConfig:
         late click's shares weighted by each move's size, so that a click after a creep
         and a probe teaches the probe; and probes that wait while a person is content
         (``praise_backoff=True``): praise for a robot that stood still backs off the probes
-        of its block for the rest of the walk. Not the default for ``binary_feedback``: the
-        thesis's rules 6-3 and 6-4 stay that.
+        of its block for the rest of the walk. Without hindsight and the rules that came
+        with it (:data:`HINDSIGHT_OFF`): these settings were chosen on that base, and a
+        click says a move was good rather than that a place was reached, which is what
+        hindsight reads a rise in reward as (``docs/choices.md`` has what was measured of
+        them together). Not the default for ``binary_feedback``: the thesis's rules 6-3
+        and 6-4 stay that.
 
         Parameters
         ----------
@@ -501,27 +515,33 @@ class LearnerConfig:
                    click_evidence=PEOPLE_EVIDENCE, penalty_credit="none",
                    exploration=PEOPLE_EXPLORATION, still_band=PEOPLE_BAND,
                    penalty_erosion=PEOPLE_EROSION, penalty_doubt=True,
-                   credit_salience=PEOPLE_SALIENCE, praise_backoff=True)
+                   credit_salience=PEOPLE_SALIENCE, praise_backoff=True, **HINDSIGHT_OFF)
 
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain JSON values.
 
-        ``credit_weights`` is left out while it is the thesis's rule, ``(1.0,)``, so that
-        a configuration reads as it did before late-click credit existed (reports and
-        cache keys unchanged); :meth:`from_dict` restores the default. So are the fields of
-        :mod:`uwl.selection` and :mod:`uwl.credit` while at their defaults.
+        ``credit_weights`` is left out while it is the thesis's rule, ``(1.0,)``, and so
+        are the later fields of :mod:`uwl.selection`, :mod:`uwl.credit`, probing and the
+        memory (:data:`OMITTED_AT_DEFAULT`) while they are off, at the value they had
+        before they existed (:data:`LEGACY`), so that a configuration reads, and a cache
+        key is, as it did then; :meth:`from_dict` reads a missing field back the same way.
         """
         data = asdict(self)
         if self.credit_weights == (1.0,):
             del data["credit_weights"]
-        for f in fields(self):  # the selection fields too, while at their defaults
-            if f.name in OMITTED_AT_DEFAULT and data[f.name] == f.default:
-                del data[f.name]
+        for name in OMITTED_AT_DEFAULT:
+            if data[name] == LEGACY[name]:
+                del data[name]
         return data
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> LearnerConfig:
         """Build a configuration from :meth:`to_dict` output.
+
+        A field the dict does not name takes the value it had before it existed
+        (:data:`LEGACY`) where it has one, so that a configuration stored before uwl's
+        default took hindsight (a checkpoint, a report's ``config``) reads back as the
+        learner it was; any other field takes its default.
 
         Parameters
         ----------
@@ -542,9 +562,18 @@ class LearnerConfig:
         unknown = sorted(set(data) - known)
         if unknown:
             raise UwlInputError(f"unknown LearnerConfig fields: {', '.join(unknown)}")
-        return cls(**data)
+        return cls(**{**LEGACY, **data})
 
 
+HINDSIGHT_OFF: dict[str, Any] = {
+    "hindsight": 0, "probe_steps": 1, "probe_block": 1, "quiet_per_walk": False,
+    "wall_probe": False, "excursion_growth": False, "hold_best": False, "loss_probe": False,
+    "target_limit": 1.0, "slope_floor": 0.0, "secant_step": False}
+"""The fields uwl's default sets for hindsight, excursions from a flat area, probe waits
+shared by blocks of cells, quiet spells per walk, a fresh probe wait at a wall, the hold of
+a walk's best reward, the shortest probe wait below it, targets within 0.8 K, an output
+slope of at least 0.05 and the secant step (``docs/choices.md``), at the values that turn
+each off: :meth:`LearnerConfig.faithful` and :meth:`LearnerConfig.without_hindsight`."""
 PEOPLE_EVIDENCE = 5.0
 """``click_evidence`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109."""
 PEOPLE_EXPLORATION = 0.15
@@ -573,5 +602,11 @@ CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit", "credit_mo
 """The fields of :mod:`uwl.credit` and ``credit_move``, left out of
 :meth:`LearnerConfig.to_dict` at their defaults."""
 OMITTED_AT_DEFAULT: tuple[str, ...] = SELECTION_FIELDS + CREDIT_FIELDS
-"""The fields :meth:`LearnerConfig.to_dict` leaves out while at their defaults, so that a
+"""The fields :meth:`LearnerConfig.to_dict` leaves out while off (:data:`LEGACY`), so that a
 configuration reads, and a cache key is, as it was before they existed."""
+LEGACY: dict[str, Any] = {
+    **{f.name: f.default for f in fields(LearnerConfig) if f.name in OMITTED_AT_DEFAULT},
+    **HINDSIGHT_OFF}
+"""The value each later field had before it existed, where that is not its default now:
+the omitted fields' off values and :data:`HINDSIGHT_OFF`. :meth:`LearnerConfig.from_dict`
+gives a field its value here when a stored configuration does not name it."""

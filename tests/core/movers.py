@@ -6,8 +6,12 @@ learner's 60 cells per axis each cell is 50 units wide.
 
 from __future__ import annotations
 
+from dataclasses import replace
+from typing import Any
+
 import numpy as np
 
+from uwl.config import LearnerConfig
 from uwl.plant import Plant
 
 
@@ -32,3 +36,9 @@ class Mover(Plant):
 
     def reward(self, x: np.ndarray) -> float:
         return 0.0
+
+
+def plain_config(**fields: Any) -> LearnerConfig:
+    """uwl's default without hindsight and its rules, with ``fields`` changed: the base the
+    hand-worked tests of one field against the plain learner work their numbers on."""
+    return replace(LearnerConfig.without_hindsight(), **fields)

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from movers import plain_config
 
 from uwl import Learner, LearnerConfig, UwlInputError
 from uwl.plant import Plant
@@ -48,7 +49,7 @@ Y = np.array([100.0, 0.0])
 
 def stored(plant: Plant, x_next: np.ndarray, dR: float = 0.5, x: np.ndarray = X0,
            y: np.ndarray = Y, **kw: object) -> np.ndarray | None:
-    learner = Learner(plant, LearnerConfig(credit_move="realised", **kw),  # type: ignore[arg-type]
+    learner = Learner(plant, plain_config(credit_move="realised", **kw),  # type: ignore[arg-type]
                       seed=0)
     learner.observe(x, y, x_next, dR)
     return learner.memory.target(learner.memory.cell(x))
@@ -57,7 +58,7 @@ def stored(plant: Plant, x_next: np.ndarray, dR: float = 0.5, x: np.ndarray = X0
 def test_the_realised_move_is_stored_by_rule_8_6() -> None:
     # y = (100, 0) asked for (200, 0); the plant went to (150, 40): h gives (75, 20)
     assert stored(Doubler(), np.array([150.0, 40.0])) == pytest.approx([75.0, 20.0])
-    applied = Learner(Doubler(), LearnerConfig(), seed=0)
+    applied = Learner(Doubler(), plain_config(), seed=0)
     applied.observe(X0, Y, np.array([150.0, 40.0]), 0.5)
     assert applied.memory.target(applied.memory.cell(X0)) == pytest.approx([100.0, 0.0])
 
@@ -105,7 +106,7 @@ def test_a_late_click_credits_each_move_its_realised_control() -> None:
     # two moves of one walk, both weighed 1: (0,0) -> (150, 40) with y = (100, 0), then
     # (150, 40) -> (150, 340) with y = (0, 100); the click heard on the second credits
     # the first (75, 20) and the second (0, 150)
-    learner = Learner(Doubler(), LearnerConfig(credit_move="realised", binary_feedback=True,
+    learner = Learner(Doubler(), plain_config(credit_move="realised", binary_feedback=True,
                                                credit_weights=(1.0, 1.0)), seed=0)
     x1, x2 = np.array([150.0, 40.0]), np.array([150.0, 340.0])
     learner.observe(X0, Y, x1, 0.0)
@@ -118,7 +119,7 @@ def test_a_late_click_credits_each_move_its_realised_control() -> None:
 
 def test_a_penalty_still_undoes_the_move_by_rule_8_7() -> None:
     # -ΔR: h(x', x - x') = (-75, -20) at x' = (150, 40), whatever the credit
-    learner = Learner(Doubler(), LearnerConfig(credit_move="realised"), seed=0)
+    learner = Learner(Doubler(), plain_config(credit_move="realised"), seed=0)
     x1 = np.array([150.0, 40.0])
     learner.observe(X0, Y, x1, -0.5)
     assert learner.memory.target(learner.memory.cell(x1)) == pytest.approx([-75.0, -20.0])
@@ -127,7 +128,7 @@ def test_a_penalty_still_undoes_the_move_by_rule_8_7() -> None:
 
 def test_a_bad_credit_move_is_refused() -> None:
     with pytest.raises(UwlInputError, match="credit_move"):
-        LearnerConfig(credit_move="commanded")  # type: ignore[arg-type]
+        plain_config(credit_move="commanded")  # type: ignore[arg-type]
 
 
 class BadLoop(Doubler):
@@ -136,7 +137,7 @@ class BadLoop(Doubler):
 
 
 def test_a_bad_loop_move_is_refused_and_the_learner_left_as_it_was() -> None:
-    learner = Learner(BadLoop(), LearnerConfig(credit_move="realised"), seed=0)
+    learner = Learner(BadLoop(), plain_config(credit_move="realised"), seed=0)
     before = [a.copy() for a in learner.networks.arrays]
     with pytest.raises(UwlInputError, match="loop_move"):
         learner.observe(X0, Y, np.array([150.0, 40.0]), 0.5)
@@ -146,21 +147,21 @@ def test_a_bad_loop_move_is_refused_and_the_learner_left_as_it_was() -> None:
 
 
 def test_a_bad_state_leaves_the_learner_as_it_was() -> None:
-    learner = Learner(Doubler(), LearnerConfig(credit_move="realised"), seed=0)
+    learner = Learner(Doubler(), plain_config(credit_move="realised"), seed=0)
     with pytest.raises(UwlInputError):
         learner.observe(X0, Y, np.array([np.inf, 40.0]), 0.5)
     assert len(learner.memory) == 0 and learner.step == 0
 
 
 def test_the_field_round_trips_and_is_left_out_at_its_default() -> None:
-    assert "credit_move" not in LearnerConfig().to_dict()
-    cfg = LearnerConfig(credit_move="realised")
+    assert "credit_move" not in plain_config().to_dict()
+    cfg = plain_config(credit_move="realised")
     assert cfg.to_dict()["credit_move"] == "realised"
     assert LearnerConfig.from_dict(cfg.to_dict()) == cfg
 
 
 def test_a_checkpoint_keeps_the_field(tmp_path: Path) -> None:
-    learner = Learner(Doubler(), LearnerConfig(credit_move="realised"), seed=0)
+    learner = Learner(Doubler(), plain_config(credit_move="realised"), seed=0)
     learner.observe(X0, Y, np.array([150.0, 40.0]), 0.5)
     learner.save(tmp_path / "l.npz")
     back = Learner.load(tmp_path / "l.npz", Doubler())

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from movers import Mover
+from movers import Mover, plain_config
 
 from uwl import Learner, LearnerConfig, UwlInputError
 from uwl.memory import TrainingMemory
@@ -69,8 +69,9 @@ def test_the_gain_is_summed_back_along_the_path() -> None:
     assert ups == []
 
 
-def test_hindsight_is_off_by_default_and_in_the_thesis() -> None:
-    for cfg in (LearnerConfig(), LearnerConfig.faithful()):
+def test_hindsight_is_in_the_default_and_off_in_the_thesis() -> None:
+    assert LearnerConfig() == HINDSIGHT and LearnerConfig().hindsight == 400
+    for cfg in (LearnerConfig.without_hindsight(), LearnerConfig.faithful()):
         learner = Learner(Mover(), cfg, seed=0)
         assert [u.rule for u in walk(learner, [(100, 0, 0.0), (100, 0, 0.2)])] == ["8-6"]
 
@@ -165,8 +166,8 @@ def test_no_excursion_once_the_walk_has_gained() -> None:
 
 def test_a_block_that_keeps_finding_nothing_gets_excursions_again() -> None:
     # excursion_after=2: single probes while the block has failed fewer than 2 rounds
-    cfg = LearnerConfig(exploration=0.2, exploration_after=1, probe_steps=3, probe_block=1,
-                        excursion_after=2, exploration_backoff=1.0)
+    cfg = plain_config(exploration=0.2, exploration_after=1, probe_steps=3, probe_block=1,
+                       excursion_after=2, exploration_backoff=1.0)
     p = Prober(cfg, np.array([500.0, 500.0]), np.random.default_rng(0))
     p.feedback(0.1)  # the walk has gained: no longer lost
     p.feedback(0.0)

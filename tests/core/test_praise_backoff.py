@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from movers import Mover
+from movers import Mover, plain_config
 
 from uwl import Learner, UwlInputError
 from uwl.config import LearnerConfig
@@ -18,7 +18,7 @@ def _config(**kw: object) -> LearnerConfig:
     base = dict(binary_feedback=True, credit_weights=(1.0, 1.0), praise_backoff=True,
                 exploration=0.15, exploration_after=10, exploration_backoff=2.0)
     base.update(kw)
-    return LearnerConfig(**base)  # type: ignore[arg-type]
+    return plain_config(**base)
 
 
 def test_a_praise_of_a_robot_that_stood_backs_off_its_block_for_the_walk() -> None:

@@ -86,16 +86,18 @@ def test_without_the_normalised_step_it_changes_nothing() -> None:
 
 def test_the_learner_hands_it_to_its_networks() -> None:
     plant = SocialPositioning(load_preference("one-peak"))
-    assert Learner(plant, LearnerConfig(secant_step=True), seed=0).networks.secant
-    assert not Learner(plant, LearnerConfig(), seed=0).networks.secant
+    assert Learner(plant, LearnerConfig(), seed=0).networks.secant  # in uwl's default
+    assert not Learner(plant, LearnerConfig(secant_step=False), seed=0).networks.secant
 
 
-def test_with_hindsight_sizes_its_steps_by_the_secant() -> None:
-    assert LearnerConfig.with_hindsight().secant_step
-    assert not LearnerConfig().secant_step and not LearnerConfig.faithful().secant_step
+def test_the_default_sizes_its_steps_by_the_secant() -> None:
+    assert LearnerConfig().secant_step and LearnerConfig.with_hindsight().secant_step
+    assert not LearnerConfig.without_hindsight().secant_step
+    assert not LearnerConfig.faithful().secant_step
 
 
-def test_the_default_reads_as_it_did_before_the_field() -> None:
-    assert "secant_step" not in LearnerConfig().to_dict()
-    cfg = LearnerConfig(secant_step=True)
+def test_a_config_without_it_reads_as_it_did_before_the_field() -> None:
+    assert "secant_step" not in LearnerConfig.without_hindsight().to_dict()
+    assert LearnerConfig().to_dict()["secant_step"] is True
+    cfg = LearnerConfig(secant_step=False)
     assert LearnerConfig.from_dict(cfg.to_dict()) == cfg

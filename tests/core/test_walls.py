@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from movers import Mover
+from movers import Mover, plain_config
 
-from uwl import Learner, LearnerConfig, UwlInputError
+from uwl import Learner, UwlInputError
 from uwl.probing import Prober
 
 LIMIT = np.array([500.0, 500.0])
@@ -24,7 +24,7 @@ LIMIT = np.array([500.0, 500.0])
 
 
 def walled(**kw: object) -> Learner:
-    return Learner(Mover(), LearnerConfig(wall_probe=True, **kw), seed=0)  # type: ignore[arg-type]
+    return Learner(Mover(), plain_config(wall_probe=True, **kw), seed=0)  # type: ignore[arg-type]
 
 
 def test_a_move_the_plant_did_not_make_is_a_wall() -> None:
@@ -61,26 +61,26 @@ def test_a_move_with_feedback_or_without_the_field_is_no_wall() -> None:
     learner = walled()
     learner.observe(x, np.array([300.0, 0.0]), x, -0.1)  # the reward said something
     assert learner.prober.walled is None
-    plain = Learner(Mover(), LearnerConfig(), seed=0)
+    plain = Learner(Mover(), plain_config(), seed=0)
     plain.observe(x, np.array([300.0, 0.0]), x, 0.0)
     assert plain.prober.walled is None
 
 
 def test_excursions_grow_by_probe_steps_per_failed_round_up_to_four_times() -> None:
-    cfg = LearnerConfig(probe_steps=3, excursion_growth=True)
+    cfg = plain_config(probe_steps=3, excursion_growth=True)
     p = Prober(cfg, LIMIT, np.random.default_rng(0))
     got = []
     for fails in range(6):
         p.fails[(0, 0)] = fails
         got.append(p.excursion((0, 0)))
     assert got == [3, 6, 9, 12, 12, 12]
-    fixed = Prober(LearnerConfig(probe_steps=3), LIMIT, np.random.default_rng(0))
+    fixed = Prober(plain_config(probe_steps=3), LIMIT, np.random.default_rng(0))
     fixed.fails[(0, 0)] = 4
     assert fixed.excursion((0, 0)) == 3
 
 
 def test_a_grown_excursion_holds_its_probe_that_long() -> None:
-    cfg = LearnerConfig(exploration=0.2, exploration_after=1, exploration_backoff=1.0,
+    cfg = plain_config(exploration=0.2, exploration_after=1, exploration_backoff=1.0,
                         probe_steps=2, excursion_growth=True)
     p = Prober(cfg, LIMIT, np.random.default_rng(0))
     p.fails[(1, 1)] = 1  # one failed round: 2 * 2 = 4 steps
@@ -117,7 +117,7 @@ def test_the_wall_is_kept_in_a_checkpoint(tmp_path: Path) -> None:
 def test_a_move_that_leaves_the_walks_best_reward_holds_the_state_it_left() -> None:
     # (0,0) -> (100,0) gains 0.2 (best 0.2), -> (200,0) loses 0.1: rule 8-7 sends (200,0)
     # back by (-100, 0) with gain 0.1, and the hold rule keeps (100,0) with h(x, 0) = 0
-    learner = Learner(Mover(), LearnerConfig(hold_best=True), seed=0)
+    learner = Learner(Mover(), plain_config(hold_best=True), seed=0)
     learner.observe(np.zeros(2), np.array([100.0, 0.0]), np.array([100.0, 0.0]), 0.2)
     assert (learner.level, learner.best) == (0.2, 0.2)
     m = learner.observe(np.array([100.0, 0.0]), np.array([100.0, 0.0]),
@@ -132,19 +132,19 @@ def test_a_move_that_leaves_the_walks_best_reward_holds_the_state_it_left() -> N
 def test_no_hold_below_the_best_at_the_start_or_without_the_field() -> None:
     x0, x1, x2 = np.zeros(2), np.array([100.0, 0.0]), np.array([200.0, 0.0])
     y = np.array([100.0, 0.0])
-    learner = Learner(Mover(), LearnerConfig(hold_best=True), seed=0)
+    learner = Learner(Mover(), plain_config(hold_best=True), seed=0)
     m = learner.observe(x0, y, x1, -0.1)  # the walk has gained nothing: no hold
     assert [u.rule for u in m.updates] == ["8-7"]
     m = learner.observe(x1, y, x2, -0.1)  # below the walk's best (its start): no hold
     assert [u.rule for u in m.updates] == ["8-7"]
-    plain = Learner(Mover(), LearnerConfig(), seed=0)
+    plain = Learner(Mover(), plain_config(), seed=0)
     plain.observe(x0, y, x1, 0.2)
     m = plain.observe(x1, y, x2, -0.1)
     assert [u.rule for u in m.updates] == ["8-7"]
 
 
 def test_a_move_from_elsewhere_starts_a_new_walk_level() -> None:
-    learner = Learner(Mover(), LearnerConfig(hold_best=True), seed=0)
+    learner = Learner(Mover(), plain_config(hold_best=True), seed=0)
     learner.observe(np.zeros(2), np.array([100.0, 0.0]), np.array([100.0, 0.0]), 0.2)
     # a move from a state the last one did not end in: a new walk, level and best from 0
     m = learner.observe(np.array([-500.0, 0.0]), np.array([100.0, 0.0]),
@@ -155,11 +155,11 @@ def test_a_move_from_elsewhere_starts_a_new_walk_level() -> None:
 
 def test_targets_are_clipped_to_the_target_limit() -> None:
     # K = 500, target_limit 0.8: a move of 480 that gained is stored as 400
-    learner = Learner(Mover(), LearnerConfig(target_limit=0.8), seed=0)
+    learner = Learner(Mover(), plain_config(target_limit=0.8), seed=0)
     m = learner.observe(np.zeros(2), np.array([480.0, -450.0]), np.array([480.0, -450.0]),
                         0.1)
     assert m.updates[0].new_target == (400.0, -400.0)
-    whole = Learner(Mover(), LearnerConfig(), seed=0)
+    whole = Learner(Mover(), plain_config(), seed=0)
     m = whole.observe(np.zeros(2), np.array([480.0, -450.0]), np.array([480.0, -450.0]), 0.1)
     assert m.updates[0].new_target == (480.0, -450.0)
 
@@ -169,7 +169,7 @@ def test_targets_are_clipped_to_the_target_limit() -> None:
                           st.sampled_from([-0.2, -0.1, 0.0, 0.1, 0.2])), min_size=1, max_size=12),
        st.floats(0.1, 1.0))
 def test_no_target_ever_exceeds_the_limit(moves: list, share: float) -> None:
-    learner = Learner(Mover(), LearnerConfig(target_limit=share, hold_best=True,
+    learner = Learner(Mover(), plain_config(target_limit=share, hold_best=True,
                                              hindsight=50), seed=0)
     x = np.zeros(2)
     for dx, dy, d in moves:
@@ -182,7 +182,7 @@ def test_no_target_ever_exceeds_the_limit(moves: list, share: float) -> None:
 
 
 def test_the_walks_level_is_kept_in_a_checkpoint(tmp_path: Path) -> None:
-    learner = Learner(Mover(), LearnerConfig(hold_best=True), seed=0)
+    learner = Learner(Mover(), plain_config(hold_best=True), seed=0)
     learner.observe(np.zeros(2), np.array([100.0, 0.0]), np.array([100.0, 0.0]), 0.2)
     learner.save(tmp_path / "l.npz")
     back = Learner.load(tmp_path / "l.npz", Mover())
@@ -193,11 +193,11 @@ def test_the_walks_level_is_kept_in_a_checkpoint(tmp_path: Path) -> None:
 def test_a_bad_target_limit_is_refused() -> None:
     for bad in (0.0, -0.5, 1.5):
         with pytest.raises(UwlInputError, match="target_limit"):
-            LearnerConfig(target_limit=bad)
+            plain_config(target_limit=bad)
 
 
 def test_no_excursion_when_taught_by_clicks() -> None:
-    cfg = LearnerConfig(exploration=0.2, exploration_after=1, probe_steps=3,
+    cfg = plain_config(exploration=0.2, exploration_after=1, probe_steps=3,
                         binary_feedback=True)
     p = Prober(cfg, LIMIT, np.random.default_rng(0))
     p.feedback(0.0)
@@ -206,7 +206,7 @@ def test_no_excursion_when_taught_by_clicks() -> None:
 
 
 def test_an_excursions_round_is_counted_on_the_block_it_started_from() -> None:
-    cfg = LearnerConfig(exploration=0.2, exploration_after=1, probe_steps=2, probe="axes")
+    cfg = plain_config(exploration=0.2, exploration_after=1, probe_steps=2, probe="axes")
     p = Prober(cfg, np.array([500.0]), np.random.default_rng(0))  # one axis: rounds of 2
     p.feedback(0.0)
     for _ in range(2):  # two excursions from cell (0,), each ending in cell (20,)
@@ -226,7 +226,7 @@ def test_an_excursions_round_is_counted_on_the_block_it_started_from() -> None:
 
 # -- loss probes (LearnerConfig.loss_probe) ----------------------------------------------------
 def lossy(**kw: object) -> Learner:
-    return Learner(Mover(), LearnerConfig(loss_probe=True, exploration_after=10, **kw),  # type: ignore[arg-type]
+    return Learner(Mover(), plain_config(loss_probe=True, exploration_after=10, **kw),  # type: ignore[arg-type]
                    seed=0)
 
 
@@ -249,7 +249,7 @@ def test_no_short_wait_where_the_walk_gained_nothing_or_without_the_field() -> N
     learner.prober.fails[learner.prober.block(learner.memory.cell(x1))] = 3
     learner.observe(np.zeros(2), x1, x1, -0.1)  # below where it began, never above it
     assert not learner.prober.below and learner.probe_wait(x1) == 80.0
-    plain = Learner(Mover(), LearnerConfig(exploration_after=10), seed=0)
+    plain = Learner(Mover(), plain_config(exploration_after=10), seed=0)
     plain.prober.fails[plain.prober.block(plain.memory.cell(2 * x1))] = 3
     plain.observe(np.zeros(2), x1, x1, 0.2)
     plain.observe(x1, x1, 2 * x1, -0.1)
@@ -257,7 +257,7 @@ def test_no_short_wait_where_the_walk_gained_nothing_or_without_the_field() -> N
 
 
 def test_a_round_from_below_the_best_does_not_back_off_but_one_from_it_does() -> None:
-    cfg = LearnerConfig(exploration=0.2, exploration_after=1, probe="axes", loss_probe=True)
+    cfg = plain_config(exploration=0.2, exploration_after=1, probe="axes", loss_probe=True)
     p = Prober(cfg, np.array([500.0]), np.random.default_rng(0))  # one axis: rounds of 2
     p.feedback(0.0)
     p.below = True
@@ -274,7 +274,7 @@ def test_a_round_from_below_the_best_does_not_back_off_but_one_from_it_does() ->
 
 
 def test_the_way_back_up_from_below_keeps_the_blocks_back_off() -> None:
-    cfg = LearnerConfig(exploration=0.2, exploration_after=1, probe="axes", loss_probe=True)
+    cfg = plain_config(exploration=0.2, exploration_after=1, probe="axes", loss_probe=True)
     p = Prober(cfg, np.array([500.0]), np.random.default_rng(0))
     p.fails[(0,)] = 3  # the top's block, backed off 3 rounds
     p.feedback(0.0)
@@ -287,7 +287,7 @@ def test_the_way_back_up_from_below_keeps_the_blocks_back_off() -> None:
     assert p.move((0,), np.zeros(1)).tolist() == [100.0]  # from the top itself ...
     p.feedback(0.1)  # ... a gain is news: the wait starts afresh
     assert p.fails == {}
-    plain = Prober(LearnerConfig(exploration=0.2, exploration_after=1, probe="axes"),
+    plain = Prober(plain_config(exploration=0.2, exploration_after=1, probe="axes"),
                    np.array([500.0]), np.random.default_rng(0))
     plain.fails[(0,)] = 3
     plain.feedback(0.0)

@@ -60,13 +60,14 @@ def test_point_mass_is_reproducible(point_mass_output: str) -> None:
 
 
 def test_point_mass_learns_at_its_default_budget() -> None:
-    """The later walks spend more steps at the top reward step than the first ones, far more
-    than no force does, and the learnt force pushes the mass towards the set point."""
+    """Each of the last walks spends more than twice the first walk's steps at the top reward
+    step, far more than no force does, and the learnt force pushes the mass towards the set
+    point."""
     output = _run("point_mass.py")
     lines = output.splitlines()
     at_top = [int(m[8]) for m in map(WALK_ROW.match, lines) if m is not None]
     assert len(at_top) == 8
-    assert sum(at_top[4:]) > 2 * sum(at_top[:4]) and sum(at_top[4:]) > 4 * 100
+    assert all(t > 2 * at_top[0] for t in at_top[4:]) and sum(at_top[4:]) > 4 * 100
     totals = next(m for m in map(TOTALS.search, lines) if m is not None)
     assert int(totals[1]) > int(totals[2]) + 500
     force = {(float(m[1]), float(m[2])): float(m[3])

@@ -139,9 +139,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="a tiny budget that only checks the protocol runs")
     rep.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     rep.add_argument("--variant", choices=METHODS, default="thesis",
-                     help="the method: the thesis's as written (default), uwl's default "
-                     "learner, or uwl's default with hindsight (Chapter 5 and 6 protocols "
-                     "only)")
+                     help="the method: the thesis's as written (default) or uwl's default "
+                     "learner (Chapter 5 and 6 protocols only)")
 
     cmp = sub.add_parser("compare", help="uwl against linear reward-inaction, TAMER, COACH, "
                          "SAC, PPO and the oracle on one preference")

@@ -10,6 +10,7 @@ delay). A walk succeeds by the one success rule (:func:`uwl.held_top`).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from functools import partial
 from typing import Any
 
@@ -55,7 +56,8 @@ def noisy_run(cell: tuple[float, int, float], seed: int, walks: int = 40, steps:
     plant = SocialPositioning("one-peak")
     person = Sparse(Noisy(Delayed(ClickTeacher(plant.reward), delay), wrong, seed=seed + 1),
                     rate, seed=seed + 2)
-    learner = Learner(plant, LearnerConfig(binary_feedback=True), seed=seed)
+    learner = Learner(plant, replace(LearnerConfig.without_hindsight(), binary_feedback=True),
+                      seed=seed)
     results = run_walks(learner, plant, person, WalkProtocol(walks=walks, steps=steps),
                         seed=seed)
     flags = [r.success for r in results]

@@ -18,7 +18,7 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -152,7 +152,7 @@ def one_peak_clicks() -> SoakSetup:
     from plants.social import SocialPositioning
 
     return SoakSetup("one-peak-clicks", lambda: SocialPositioning("one-peak"),
-                     LearnerConfig(binary_feedback=True),
+                     replace(LearnerConfig.without_hindsight(), binary_feedback=True),
                      lambda p: ClickTeacher(p.reward), ONE_PEAK_WALK,
                      f"walks of {ONE_PEAK_WALK} steps, so that the memory fills")
 
@@ -162,7 +162,7 @@ def cart_pole() -> SoakSetup:
     steps or when the pole falls."""
     from plants.cart_pole import CartPole
 
-    return SoakSetup("cart-pole", lambda: CartPole(3), LearnerConfig(),
+    return SoakSetup("cart-pole", lambda: CartPole(3), LearnerConfig.without_hindsight(),
                      lambda p: RewardTeacher(p.reward), 400, "walks of 400 steps")
 
 

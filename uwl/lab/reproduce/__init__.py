@@ -66,7 +66,7 @@ PROTOCOLS: dict[str, tuple[str, str]] = {
                    "(Fig. 6-19 to 6-21)"),
     "ch8-pole": ("uwl.lab.reproduce.ch8_pole", "balancing a pole on a cart with a continuous "
                  "force (8.2.2.2)"),
-    "every-seed": ("uwl.lab.reproduce.every_seed", "uwl with hindsight on every seed, random "
+    "every-seed": ("uwl.lab.reproduce.every_seed", "uwl's default on every seed, random "
                    "preferences and without an inverse model, against the oracle (new)"),
     "set-points": ("uwl.lab.reproduce.tracking", "second-order plants (a mass-spring-damper, "
                    "a DC motor, a pendulum near upright) to a set point and held (new)"),
@@ -101,9 +101,8 @@ def protocol(name: str) -> Protocol:
 VARIANT_PROTOCOLS = ("ch5-one-peak", "ch6-corridor-a", "ch6-single-walk", "ch6-corridor-ar",
                      "ch6-clicks")
 """The protocols that run any method: ``"thesis"`` (the thesis's method as written),
-``"uwl"`` (uwl's default learner) or ``"hindsight"`` (uwl's default with hindsight,
-:meth:`uwl.config.LearnerConfig.with_hindsight`)."""
-METHODS = ("thesis", "uwl", "hindsight")
+or ``"uwl"`` (uwl's default learner)."""
+METHODS = ("thesis", "uwl")
 """The methods a protocol of :data:`VARIANT_PROTOCOLS` can run."""
 
 

@@ -27,11 +27,10 @@ from uwl.lab.parallel import map_seeds
 from uwl.progress import progress
 from uwl.walk import WalkProtocol, WalkResult
 
-Variant = Literal["thesis", "uwl", "hindsight"]
-VARIANTS: tuple[Variant, ...] = ("thesis", "uwl", "hindsight")
+Variant = Literal["thesis", "uwl"]
+VARIANTS: tuple[Variant, ...] = ("thesis", "uwl")
 """The methods the Chapter 5 and 6 protocols run: the thesis's as written
-(:meth:`LearnerConfig.faithful`), uwl's default, and uwl's default with hindsight
-(:meth:`LearnerConfig.with_hindsight`)."""
+(:meth:`LearnerConfig.faithful`) and uwl's default."""
 T = TypeVar("T")
 
 
@@ -62,14 +61,11 @@ class LabBudget(WalkProtocol):
 
 
 def learner_config(variant: Variant, system: System, binary: bool = False) -> LearnerConfig:
-    """The learner for a variant: the thesis's method as written, uwl's default, or uwl's
-    default with hindsight."""
+    """The learner for a variant: the thesis's method as written or uwl's default."""
     if variant not in VARIANTS:
         raise UwlInputError(f"variant must be one of {', '.join(VARIANTS)}, got {variant!r}")
     if variant == "thesis":
         cfg = LearnerConfig.faithful(system)
-    elif variant == "hindsight":
-        cfg = LearnerConfig.with_hindsight(system)
     else:
         cfg = LearnerConfig(system=system)
     return replace(cfg, binary_feedback=True) if binary else cfg

@@ -1,7 +1,7 @@
-"""``uwl reproduce every-seed``: uwl's learner with hindsight on every seed and preference.
+"""``uwl reproduce every-seed``: uwl's default learner on every seed and preference.
 
 A user runs one seed on their own preference, so the bad seeds are what they meet. This
-protocol measures :meth:`uwl.config.LearnerConfig.with_hindsight` per seed, never as a
+protocol measures uwl's default, :class:`uwl.config.LearnerConfig`, per seed, never as a
 median alone, on the social positioning plant:
 
 - ``one-peak``: 40 walks of 400 steps, the first 3 from the reward slope (5.4.1), with
@@ -102,7 +102,7 @@ def _walks(controller: Controller, plant: SocialPositioning, budget: Budget, see
 
 def _learner_run(plant: SocialPositioning, system: str, budget: Budget, seed: int
                  ) -> dict[str, Any]:
-    learner = Learner(plant, LearnerConfig.with_hindsight(system), seed=seed)  # type: ignore[arg-type]
+    learner = Learner(plant, LearnerConfig(system=system), seed=seed)  # type: ignore[arg-type]
     return _walks(learner, plant, budget, seed)
 
 
@@ -114,7 +114,7 @@ def _plant(name: str, inverse: bool = True) -> SocialPositioning:
 def run_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
     """One seed: every run of :data:`RUNS` and the oracles."""
     folder = seed_dir(out, seed)
-    key = {"protocol": "every-seed", "config": LearnerConfig.with_hindsight().to_dict(),
+    key = {"protocol": "every-seed", "config": LearnerConfig().to_dict(),
            "budget": budget.to_json(), "seed": seed, "runs": list(RUNS)}
     hit = cached_seed(folder, key)
     if hit is not None:
@@ -157,7 +157,7 @@ def run_preference(index: int, out: Path, budget: Budget) -> dict[str, Any]:
     pref = preference(index, budget)
     folder = out / "preferences" / f"random-{index:02d}"
     key = {"protocol": "every-seed/preference",
-           "config": LearnerConfig.with_hindsight().to_dict(),
+           "config": LearnerConfig().to_dict(),
            "budget": budget.to_json(), "index": index}
     hit = cached_seed(folder, key)
     if hit is not None:
@@ -218,7 +218,7 @@ def summarise_runs(runs: list[dict[str, Any]], by: int = 5) -> dict[str, Any]:
 
 
 def single_walk(options: ReproduceOptions) -> dict[str, Any]:
-    """``ch6-single-walk`` with uwl's learner with hindsight on the options' seeds, into
+    """``ch6-single-walk`` with uwl's default learner on the options' seeds, into
     ``OUT/ch6-single-walk``.
 
     Parameters
@@ -235,7 +235,7 @@ def single_walk(options: ReproduceOptions) -> dict[str, Any]:
     from uwl.lab.reproduce.ch6 import run_single_walk
 
     walk = run_single_walk(replace(options, out=options.out / "ch6-single-walk"),
-                           variant="hindsight")
+                           variant="uwl")
     return {key: walk[key] for key in ("metrics", "claims", "timing", "figures",
                                        "representative_seed")}
 
@@ -264,7 +264,7 @@ def run(options: ReproduceOptions) -> dict[str, Any]:
     return {
         "budget": budget.to_json(),
         "seeds": list(seeds),
-        "config": LearnerConfig.with_hindsight().to_dict(),
+        "config": LearnerConfig().to_dict(),
         "targets": TARGETS,
         "table": table,
         "preferences": prefs,

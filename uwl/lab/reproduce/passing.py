@@ -37,7 +37,7 @@ default's probes of 0.3 K after ten quiet steps.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -73,8 +73,11 @@ PLANTS = ("ideal", "robot")
 METHODS = ("uwl-shared", "uwl-per-person", "uwl-default", "rule", "oracle", "sac")
 COMMENT_RATE = 0.5
 WRONG = 0.1
-LEARNER = LearnerConfig(exploration=1.0, exploration_after=2)
+LEARNER = replace(LearnerConfig.without_hindsight(), exploration=1.0, exploration_after=2)
 """The learner of every uwl arm but ``uwl-default`` (see the module)."""
+DEFAULT = LearnerConfig.without_hindsight()
+"""The learner of ``uwl-default``: uwl's default without hindsight, the base the arms were
+chosen on."""
 
 
 @dataclass(frozen=True)
@@ -272,7 +275,8 @@ def run_arm(method: str, kind: str, seed: int, budget: Budget, keep: Callable[[s
     rows = []
     shared: Controller | None = None
     if method in ("uwl-shared", "uwl-default"):
-        shared = Learner(plant, LEARNER if method == "uwl-shared" else None, seed=seed)
+        shared = Learner(plant, LEARNER if method == "uwl-shared" else DEFAULT,
+                         seed=seed)
     own: dict[int, Controller] = {}
     for w, (i, start) in enumerate(zip(order, starts, strict=True), start=1):
         person = people[i]

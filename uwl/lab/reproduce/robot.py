@@ -385,14 +385,16 @@ def arm_config(arm: str) -> LearnerConfig:
     Returns
     -------
     LearnerConfig
-        uwl's default; for an arm ending ``-realised``, the realised move credited
+        uwl's default without hindsight (:meth:`LearnerConfig.without_hindsight`, the base
+        the robot's arms were chosen on; the secant step measured worse on the robot); for
+        an arm ending ``-realised``, the realised move credited
         (``credit_move="realised"``), targets within :data:`REALISED_TARGET_LIMIT` K and a
         plan of :data:`REALISED_LOOKAHEAD` steps.
     """
     if arm.endswith("-realised"):
-        return LearnerConfig(credit_move="realised", target_limit=REALISED_TARGET_LIMIT,
-                             lookahead=REALISED_LOOKAHEAD)
-    return LearnerConfig()
+        return replace(LearnerConfig.without_hindsight(), credit_move="realised",
+                       target_limit=REALISED_TARGET_LIMIT, lookahead=REALISED_LOOKAHEAD)
+    return LearnerConfig.without_hindsight()
 
 
 def _person(plant: SocialPositioning, seed: int) -> Teacher:

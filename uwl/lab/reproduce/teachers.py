@@ -34,7 +34,7 @@ steps and clicks until competent again.
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -149,7 +149,7 @@ def learner_config(method: str, plant: SocialPositioning, setting: PersonSetting
     ``uwl-thesis`` the thesis's rules 6-3 and 6-4."""
     delay = setting.delay()
     if method == "uwl-thesis":
-        return LearnerConfig(binary_feedback=True)
+        return replace(LearnerConfig.without_hindsight(), binary_feedback=True)
     credit = (1.0,) if delay is None else tuple(delay.weights(plant.dt).tolist())
     return LearnerConfig.for_people(credit)
 
