@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from uwl.lab.docgen.every_seed import load_protocols, page, write_page
-from uwl.lab.reproduce import ReproduceOptions, reproduce
+from uwl.lab.docgen.every_seed import page, write_page
+from uwl.lab.reproduce import ReproduceOptions
 from uwl.lab.reproduce.every_seed import QUICK, RUNS, preference, run
 
 
@@ -47,19 +47,17 @@ def test_the_random_preferences_are_the_same_for_the_same_seed() -> None:
     assert a == b and a != preference(4, QUICK)
 
 
-def test_the_page_shows_the_thesis_protocols_run_with_this_learner(tmp_path: Path) -> None:
-    out = tmp_path / "every-seed"
-    summary = run(ReproduceOptions(seeds=1, out=out, quick=True, figures=False,
-                                   show_progress=False))
-    protocols = tmp_path / "hindsight"
-    done = reproduce("ch5-one-peak", ReproduceOptions(seeds=1, out=protocols / "ch5-one-peak",
-                                                      quick=True, figures=False,
-                                                      show_progress=False), "hindsight")
-    assert done["variant"] == "hindsight"
-    found = load_protocols(protocols)
-    assert list(found) == ["ch5-one-peak"]
-    text = page(summary, [found])
-    assert "## The thesis's protocols with this learner" in text
-    for claim in done["claims"]:
-        assert claim["claim"] in text
-    assert "## The thesis's protocols" not in page(summary)
+def test_the_page_says_plainly_whether_the_reactive_thread_helps() -> None:
+    from uwl.lab.docgen.every_seed import reactive_verdict
+
+    def table(ar: float, a: float) -> dict[str, dict[str, dict[str, float]]]:
+        return {f"{k}/{s}": {"regret": {"ratio": v}} for k in
+                ("one-peak", "corridor", "corridor-lower") for s, v in (("AR", ar), ("A", a))}
+
+    walk = {"metrics": {"systems": {"AR": {"first_entry_step": {"median": 30.0}},
+                                    "A": {"first_entry_step": {"median": 40.0}}}}}
+    same = reactive_verdict(table(1.7, 1.67), walk)
+    assert "no measurable benefit" in same and "step of 30, A at 40" in same
+    assert "earns its place" in reactive_verdict(table(1.0, 2.0), None)
+    walk["metrics"]["systems"]["AR"]["first_entry_step"]["median"] = 39.0
+    assert "Nor does it" in reactive_verdict(table(1.7, 1.67), walk)

@@ -1,10 +1,8 @@
 """Write ``docs/every-seed.md`` from a run of ``uwl reproduce every-seed``.
 
-Run it as ``python -m uwl.lab.docgen.every_seed RUN_DIR [DOCS_DIR [PROTOCOL_DIR ...]]``: it
-reads ``RUN_DIR/summary.json``, draws the per-seed figure into
-``DOCS_DIR/figures/every-seed/`` and writes ``DOCS_DIR/every-seed.md``; each
-``PROTOCOL_DIR`` (the thesis's Chapter 5-6 protocols run with ``--variant hindsight``, one
-folder per set of seeds) adds its claims.
+Run it as ``python -m uwl.lab.docgen.every_seed RUN_DIR [DOCS_DIR]``: it reads
+``RUN_DIR/summary.json``, draws the per-seed figure into ``DOCS_DIR/figures/every-seed/``
+and writes ``DOCS_DIR/every-seed.md``.
 """
 
 from __future__ import annotations
@@ -12,7 +10,6 @@ from __future__ import annotations
 import json
 import math
 import sys
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -64,6 +61,54 @@ def _single_walk_checks(walk: dict[str, Any], n: int, t: dict[str, Any]
             ("single walk: A-R's median stop step", "-" if step is None else f"{step:g}",
              f"<= {t['single_walk_step']}",
              step is not None and step <= t["single_walk_step"])]
+
+
+BENEFIT = 0.9
+"""A-R shows a benefit over A where its measure is below this share of A's."""
+
+
+def reactive_verdict(table: dict[str, Any], walk: dict[str, Any] | None) -> str:
+    """Whether the reactive thread earns its place on these runs, said plainly.
+
+    Parameters
+    ----------
+    table
+        The summary's per-run table: ``PREFERENCE/SYSTEM`` to its regret ratio.
+    walk
+        The single walk's summary, or ``None`` for a run made before it was measured.
+
+    Returns
+    -------
+    str
+        One or two sentences: where A-R's regret is at least 10% below A's, and whether
+        A-R reached the single walk's lower top sooner.
+    """
+    halves = (("one-peak", "one peak"), ("corridor", "the corridor's upper half"),
+              ("corridor-lower", "its lower half"))
+    better = [name for key, name in halves
+              if table[f"{key}/AR"]["regret"]["ratio"] is not None
+              and table[f"{key}/A"]["regret"]["ratio"] is not None
+              and table[f"{key}/AR"]["regret"]["ratio"]
+              < BENEFIT * table[f"{key}/A"]["regret"]["ratio"]]
+    share = f"{1 - BENEFIT:.0%}"
+    if better:
+        text = (f"A-R's regret is at least {share} below A's on {', '.join(better)}: there "
+                "the reactive thread earns its place.")
+    else:
+        text = (f"So in uwl's default the reactive thread shows no measurable benefit in "
+                f"regret on these runs: A-R's is not {share} below A's on any of the three. "
+                "Hindsight gives the states a walk passed fast targets as soon as the reward "
+                "rises, so the adaptive thread is no longer slow where the reactive thread "
+                "was to make up for it (6.2).")
+    if walk is None:
+        return text
+    systems = walk["metrics"]["systems"]
+    first_ar = systems["AR"]["first_entry_step"]["median"]
+    first_a = systems["A"]["first_entry_step"]["median"]
+    if first_ar is not None and first_a is not None and first_ar < BENEFIT * first_a:
+        return (text + f" Where it does help is the single walk below: A-R first reaches "
+                f"the lower top at a median step of {first_ar:g}, A at {first_a:g}.")
+    return text + " Nor does it reach the single walk's lower top sooner than A (below)."
 
 
 def _single_walk_section(walk: dict[str, Any], n: int) -> list[str]:
@@ -176,65 +221,13 @@ def draw(summary: dict[str, Any], path: Path) -> Path:
     return path
 
 
-def _protocol_lines(protocols: Sequence[dict[str, dict[str, Any]]]) -> list[str]:
-    """The thesis's Chapter 5-6 protocols run with this learner (``--variant hindsight``):
-    each claim's measure and verdict on each set of seeds."""
-    from uwl.lab.docgen.reproduction import ORDER, _claims_rows, _table
-
-    sets = [found for found in protocols if found]
-    if not sets:
-        return []
-    header = ["protocol", "claim", "the thesis"]
-    for found in sets:
-        first = next(iter(found.values()))["seeds"]
-        header += [f"seeds {first[0]}-{first[-1]}", "verdict"]
-    rows = []
-    for name in ORDER:
-        if name not in sets[0]:
-            continue
-        base = _claims_rows(sets[0][name])
-        extra = [_claims_rows(found[name]) if name in found else [] for found in sets[1:]]
-        for i, row in enumerate(base):
-            cells = [f"`{name}`", *row]
-            for more in extra:
-                cells += more[i][2:4] if i < len(more) else ["-", "-"]
-            rows.append(cells)
-    return ["## The thesis's protocols with this learner", "",
-            "The five Chapter 5-6 protocols of the [reproduction](reproduction.md) page, run "
-            "with `--variant hindsight` (this learner in place of uwl's default); the "
-            "reproduction page has the thesis's method and uwl's default on the same "
-            "protocols.", "", *_table(rows, header), ""]
-
-
-def load_protocols(folder: Path) -> dict[str, dict[str, Any]]:
-    """The protocol summaries a ``--variant hindsight`` run wrote under ``folder``.
-
-    Parameters
-    ----------
-    folder
-        Holds ``NAME/summary.json`` for the protocols that were run.
-
-    Returns
-    -------
-    dict
-        Each summary found, by protocol name.
-    """
-    from uwl.lab.docgen.reproduction import ORDER, _load
-
-    return {name: found for name in ORDER if (found := _load(folder, name)) is not None}
-
-
-def page(summary: dict[str, Any],
-         protocols: Sequence[dict[str, dict[str, Any]]] = ()) -> str:
+def page(summary: dict[str, Any]) -> str:
     """The page's Markdown.
 
     Parameters
     ----------
     summary
         The protocol's summary.
-    protocols
-        Summaries of the thesis's protocols run with this learner, one mapping of
-        protocol name to summary per set of seeds (:func:`load_protocols`).
 
     Returns
     -------
@@ -280,17 +273,17 @@ def page(summary: dict[str, Any],
         "*Generated by `python -m uwl.lab.docgen.every_seed` from a run of "
         "`uwl reproduce every-seed`; edit the generator, not this page.*",
         "",
-        "A user runs one seed on their own preference, so this page reports uwl's learner "
-        "with hindsight (`LearnerConfig.with_hindsight()`: uwl's default with hindsight, "
-        "excursions from a flat area that grow where they find nothing, probe waits shared "
-        "by blocks of cells, quiet spells per walk, a fresh probe wait at a wall, a hold "
-        "where a move leaves the walk's best reward, the shortest probe wait while a walk is "
-        "below the best reward it reached (where the way back up leaves a top's probe "
-        "back-off as it was), targets within 0.8 K, an output "
-        "slope of at least 0.05 in the networks' training, and each training step sized "
-        "by the secant of the output's tanh to its target) per seed "
-        "rather than as a median alone. It is not the default ([choices](choices.md) says "
-        "why). Every run: "
+        "A user runs one seed on their own preference, so this page reports uwl's default "
+        "learner (`LearnerConfig()`: rules 8-6 and 8-7 with hindsight, excursions from a "
+        "flat area that grow where they find nothing, probe waits shared by blocks of "
+        "cells, quiet spells per walk, a fresh probe wait at a wall, a hold where a move "
+        "leaves the walk's best reward, the shortest probe wait while a walk is below the "
+        "best reward it reached (where the way back up leaves a top's probe back-off as it "
+        "was), targets within 0.8 K, an output slope of at least 0.05 in the networks' "
+        "training, and each training step sized by the secant of the output's tanh to its "
+        "target) per seed rather than as a median alone; [choices](choices.md) says what "
+        "each part does and what it measured against the default without them "
+        "(`LearnerConfig.without_hindsight()`). Every run: "
         f"{budget['walks']} walks of {budget['steps']} steps, the first "
         f"{budget['slope_starts']} from the reward slope, success when the top reward step "
         f"is held for the last {budget['hold']} steps; seeds {seeds[0]}-{seeds[-1]}. Each "
@@ -344,22 +337,19 @@ def page(summary: dict[str, Any],
         f"on the corridor's upper half {_num(cor['regret']['ratio'])}x against "
         f"{_num(aa['regret']['ratio'])}x; on its lower half {_num(low['regret']['ratio'])}x "
         f"against {_num(la['regret']['ratio'])}x, competent by walk 5 on "
-        f"{low['competent_by']} and {la['competent_by']} of {n} seeds.",
+        f"{low['competent_by']} and {la['competent_by']} of {n} seeds. "
+        + reactive_verdict(table, walk),
         "",
         *(_single_walk_section(walk, n) if walk is not None else []),
-        *_protocol_lines(protocols),
+        "The thesis's Chapter 5-6 protocols with this learner, and their verdicts, are on "
+        "the [reproduction](reproduction.md) page.",
+        "",
         "## How it was measured",
         "",
         "```bash",
         f"uwl reproduce every-seed --seeds {n} --first-seed {seeds[0]} --jobs 2 "
         "--out runs/reproduce/every-seed",
-        *(["python -m uwl.lab.docgen.reproduction --run --variant hindsight --seeds 20 "
-           "--runs runs/reproduce-hindsight",
-           "python -m uwl.lab.docgen.reproduction --run --variant hindsight --seeds 20 "
-           "--first-seed 100 --runs runs/reproduce-hindsight-100",
-           "python -m uwl.lab.docgen.every_seed runs/reproduce/every-seed docs "
-           "runs/reproduce-hindsight runs/reproduce-hindsight-100"] if protocols else
-          ["python -m uwl.lab.docgen.every_seed runs/reproduce/every-seed docs"]),
+        "python -m uwl.lab.docgen.every_seed runs/reproduce/every-seed docs",
         "```",
         "",
         f"It took {summary['timing']['wall_s']} s on {summary['timing']['jobs']} workers "
@@ -370,7 +360,7 @@ def page(summary: dict[str, Any],
     return "\n".join(lines) + "\n"
 
 
-def write_page(run: Path, docs: Path, protocol_runs: Sequence[Path] = ()) -> Path:
+def write_page(run: Path, docs: Path) -> Path:
     """Write the page and its figure from a run folder's ``summary.json``.
 
     Parameters
@@ -379,9 +369,6 @@ def write_page(run: Path, docs: Path, protocol_runs: Sequence[Path] = ()) -> Pat
         The folder ``uwl reproduce every-seed --out`` wrote.
     docs
         The documentation folder.
-    protocol_runs
-        Folders of the thesis's protocols run with ``--variant hindsight``, one per set
-        of seeds; their claims get a section of their own.
 
     Returns
     -------
@@ -396,11 +383,9 @@ def write_page(run: Path, docs: Path, protocol_runs: Sequence[Path] = ()) -> Pat
         target.parent.mkdir(parents=True, exist_ok=True)
         atomic_write_bytes(target, (run / "ch6-single-walk" / COMPARISON).read_bytes())
     out = docs / "every-seed.md"
-    protocols = [load_protocols(folder) for folder in protocol_runs]
-    atomic_write_bytes(out, page(summary, protocols).encode())
+    atomic_write_bytes(out, page(summary).encode())
     return out
 
 
 if __name__ == "__main__":  # pragma: no cover - a command line
-    print(write_page(Path(sys.argv[1]), Path(sys.argv[2] if len(sys.argv) > 2 else "docs"),
-                     [Path(p) for p in sys.argv[3:]]))
+    print(write_page(Path(sys.argv[1]), Path(sys.argv[2] if len(sys.argv) > 2 else "docs")))
