@@ -9,6 +9,17 @@ missing. uwl, linear reward-inaction, TAMER, COACH and the oracle are run where 
 lacks them.
 The figures of ``uwl bench --vs sac`` and ``uwl reproduce ch4-rl`` are read from their
 JSON outputs when given.
+
+``--reuse docs/comparison.json`` reads some methods' rows back from the JSON an earlier run
+of this generator wrote instead of loading or running them (``--reuse-methods``, by default
+every method but ``uwl-AR`` that the file holds): the baselines do not use uwl's learner, so
+a change to it needs only uwl's rows rerun. The file's budget must be this run's. The rows
+read back are the per-seed lists of the file, so the tables and ratios are what their runs
+gave. The file keeps no per-walk record, so the learning-curve figures draw those methods
+from what it keeps (:func:`uwl.lab.compare.figures.stored_curves`): their success per block
+of 10 walks, and their regret over walks 1-40 at walk 40. Without ``--ch4``, the
+``uwl reproduce ch4-rl`` section is read back from the file too, with the figures an
+earlier run left under ``docs/figures/comparison/``.
 """
 
 from __future__ import annotations
@@ -17,18 +28,263 @@ import argparse
 import json
 import math
 import shutil
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+from uwl.analysis.competence import mean_ci
 from uwl.baselines.lri import LriConfig
-from uwl.lab.compare.harness import LABELS, REGRET_FROM, TARGETS, compare, describe, table
-from uwl.lab.compare.runs import ALL_METHODS, FULL, QUICK, SB3_SETTINGS, Budget, run_path
+from uwl.errors import UwlInputError
+from uwl.lab.compare.figures import plot_learning_curves
+from uwl.lab.compare.harness import (
+    LABELS,
+    REGRET_FROM,
+    TARGETS,
+    compare,
+    describe,
+    ratios,
+    table,
+)
+from uwl.lab.compare.runs import (
+    ALL_METHODS,
+    FULL,
+    QUICK,
+    SB3_SETTINGS,
+    Budget,
+    MethodRun,
+    run_path,
+)
 
 PREFERENCES = ("one-peak", "corridor")
 FIGURES = Path("figures") / "comparison"
 KEEP = ("seeds", "walks_to_competence", "steps_to_competence", "regret_40", "regret_after_5",
         "compute_s_per_step", "walks_run", "env_steps_run", "stopped_at_deadline",
         "window_success")
+"""The per-seed lists of each method that ``docs/comparison.json`` keeps, and that
+``--reuse`` reads back."""
+CI_KEYS = ("walks_to_competence", "steps_to_competence", "regret_40", "regret_after_5",
+           "compute_s_per_step")
+"""The lists :func:`uwl.lab.compare.harness.method_summary` gives a 95% interval."""
+
+
+def _shown(path: Path) -> str:
+    """``path`` as the page may print it: relative as given, or to the working folder; an
+    absolute path elsewhere is shortened to its name, so that no machine's folders show."""
+    if not path.is_absolute():
+        return path.as_posix()
+    try:
+        return path.relative_to(Path.cwd()).as_posix()
+    except ValueError:
+        return path.name
+
+
+def _rows_summary(rows: Mapping[str, Any], seeds: Sequence[int]) -> dict[str, Any]:
+    """A method's summary rebuilt from its stored per-seed lists, for the seeds in ``seeds``.
+
+    Parameters
+    ----------
+    rows
+        The method's entry in a ``comparison.json``: a list per key of :data:`KEEP`, one
+        item per seed.
+    seeds
+        The seeds wanted; the others are left out.
+
+    Returns
+    -------
+    dict
+        The lists of :data:`KEEP` for those seeds, with the intervals and the count of
+        competent seeds that :func:`uwl.lab.compare.harness.method_summary` gives.
+    """
+    keep = [i for i, s in enumerate(rows["seeds"]) if s in seeds]
+    out: dict[str, Any] = {k: [rows[k][i] for i in keep] for k in KEEP}
+    ci: dict[str, dict[str, float] | None] = {}
+    for key in CI_KEYS:
+        got = mean_ci([float(v) for v in out[key] if v is not None])
+        ci[key] = None if got is None else {k: round(v, 6) for k, v in asdict(got).items()}
+    out["ci"] = ci
+    out["competent_seeds"] = sum(c is not None for c in out["walks_to_competence"])
+    return out
+
+
+def load_reuse(path: Path, budget: Budget, methods: Sequence[str] | None = None,
+               preferences: Sequence[str] = PREFERENCES
+               ) -> tuple[dict[str, dict[str, dict[str, Any]]], dict[str, Any]]:
+    """The methods' rows of an earlier ``comparison.json``, to read back instead of rerun.
+
+    Parameters
+    ----------
+    path
+        A ``comparison.json`` this generator wrote.
+    budget
+        This run's budget; the file's must be the same for every preference.
+    methods
+        The methods to read back; ``None``: every method but ``uwl-AR`` that the file holds
+        with at least one seed, for each preference.
+    preferences
+        The preferences to read.
+
+    Returns
+    -------
+    rows : dict
+        Per preference, per method read back, the method's entry in the file.
+    data : dict
+        The whole file (its ``bench_vs_sac``, ``ch4_rl`` and each preference's ``meta``).
+
+    Raises
+    ------
+    UwlInputError
+        If the file is missing or not a comparison's JSON, if a preference's budget is not
+        ``budget``, or if a method named in ``methods`` has no rows for a preference, or
+        rows that lack one of :data:`KEEP`.
+    """
+    if not path.is_file():
+        raise UwlInputError(f"--reuse {path}: no such file")
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise UwlInputError(f"--reuse {path}: not readable as JSON ({err})") from err
+    prefs = data.get("preferences") if isinstance(data, dict) else None
+    if not isinstance(prefs, dict):
+        raise UwlInputError(f"--reuse {path}: not a comparison.json of "
+                            "python -m uwl.lab.docgen.comparison (no \"preferences\")")
+    out: dict[str, dict[str, dict[str, Any]]] = {}
+    for pref in preferences:
+        entry = prefs.get(pref)
+        if not isinstance(entry, dict):
+            raise UwlInputError(f"--reuse {path}: no rows for the preference {pref!r}")
+        theirs = entry.get("meta", {}).get("budget")
+        if theirs != budget.to_json():
+            raise UwlInputError(f"--reuse {path}: {pref}'s budget {theirs} is not this run's "
+                                f"{budget.to_json()} (--quick or not?)")
+        if methods is None:
+            chosen = [m for m in ALL_METHODS if m != "uwl-AR"
+                      and isinstance(entry.get(m), dict) and entry[m].get("seeds")]
+        else:
+            chosen = list(methods)
+        out[pref] = {}
+        for m in chosen:
+            rows = entry.get(m)
+            if not isinstance(rows, dict) or not rows.get("seeds"):
+                raise UwlInputError(f"--reuse {path}: no rows for {m} on {pref}")
+            lacking = [k for k in KEEP if not isinstance(rows.get(k), list)
+                       or len(rows[k]) != len(rows["seeds"])]
+            if lacking:
+                raise UwlInputError(f"--reuse {path}: {m} on {pref} lacks a per-seed list "
+                                    f"for {', '.join(lacking)}")
+            out[pref][m] = rows
+    return out, data
+
+
+def merge_reused(result: dict[str, Any], reused: Mapping[str, Mapping[str, Any]],
+                 old_meta: Mapping[str, Any], seeds: Mapping[str, Sequence[int]],
+                 budget: Budget, source: str) -> dict[str, Any]:
+    """``result`` of :func:`uwl.lab.compare.harness.compare` with rows read back added.
+
+    Parameters
+    ----------
+    result
+        The comparison of the methods run (or loaded from the cache) here.
+    reused
+        Per method read back, its entry in the earlier ``comparison.json``.
+    old_meta
+        That preference's ``meta`` in the earlier file.
+    seeds
+        Per method read back, the seeds wanted; the file's other seeds are left out.
+    budget
+        The budget of both.
+    source
+        The file, as the page names it.
+
+    Returns
+    -------
+    dict
+        ``result`` with those methods' summaries, its ratios recomputed over every method,
+        and in ``meta`` their seeds, their runs' files as the file gave them, and
+        ``reused``: each method read back and the file it came from.
+    """
+    meta = result["meta"]
+    by_method = dict(meta["seeds_by_method"])
+    runs = dict(meta["runs"])
+    for m, rows in reused.items():
+        summary = _rows_summary(rows, seeds[m])
+        result[m] = summary
+        by_method[m] = summary["seeds"]
+        files = old_meta.get("runs", {}).get(m, [])
+        if len(files) == len(rows["seeds"]):
+            runs[m] = [f for f, s in zip(files, rows["seeds"], strict=True) if s in seeds[m]]
+    order = [m for m in ALL_METHODS if m in by_method]
+    meta["seeds_by_method"] = {m: by_method[m] for m in order}
+    meta["runs"] = {m: runs[m] for m in ALL_METHODS if m in runs}
+    meta["reused"] = {m: source for m in ALL_METHODS if m in reused}
+    result["ratios"] = ratios({m: result[m] for m in ALL_METHODS
+                               if isinstance(result.get(m), dict) and result[m].get("seeds")},
+                              budget)
+    return result
+
+
+def _names(methods: Sequence[str]) -> str:
+    """The methods' labels, in italics, one from the next by a semicolon (labels hold
+    commas)."""
+    return "; ".join(f"*{LABELS[m]}*" for m in methods)
+
+
+def _reuse_lines(results: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """The method section's note on the rows read back with ``--reuse``, if any."""
+    groups: dict[tuple[tuple[str, ...], str], list[str]] = {}
+    run_here: dict[tuple[str, ...], list[str]] = {}
+    for pref, result in results.items():
+        reused = result["meta"].get("reused") or {}
+        for source in dict.fromkeys(reused.values()):
+            names = tuple(m for m in ALL_METHODS if reused.get(m) == source)
+            groups.setdefault((names, source), []).append(pref)
+        ran = tuple(m for m in ALL_METHODS if m not in reused
+                    and isinstance(result.get(m), dict) and result[m].get("seeds"))
+        if reused:
+            run_here.setdefault(ran, []).append(pref)
+    if not groups:
+        return []
+    every = len(results)
+    parts = []
+    for (names, source), prefs in groups.items():
+        where = "" if len(prefs) == every else f" on {', '.join(prefs)}"
+        parts.append(f"the rows of {_names(names)}{where} are those an "
+                     f"earlier run of this generator wrote to `{source}`")
+    ran_parts = []
+    for ran, prefs in run_here.items():
+        where = "" if len(prefs) == every else f" (on {', '.join(prefs)})"
+        ran_parts.append((_names(ran) or "nothing") + where)
+    return [
+        f"- **Read back**: {'; '.join(parts)}, read back with `--reuse` rather than loaded "
+        "from the cache or rerun. These methods do not use uwl's learner, and the file's "
+        "walks and budget are this page's; their compute per step is that of their own runs. "
+        f"Run (or loaded from the cache) for this page: {'; '.join(ran_parts)}. The file "
+        "keeps each run's success per block of 10 walks and its regret over walks 1-40, "
+        "not its every walk, so the learning-curve figures draw the methods read back from "
+        "those: a dashed line through their rate of each block (walks 1-10, 11-20, ...) "
+        "at the steps where it ends, where the methods run here have the rate over the last "
+        "10 walks after every walk, and one marker at walk 40 for their regret, where the "
+        "others have the regret after every walk.",
+    ]
+
+
+def _runs_of(folder: Path, result: Mapping[str, Any]) -> dict[str, list[MethodRun]]:
+    """The runs behind ``result`` of :func:`uwl.lab.compare.harness.compare`, for its figure.
+
+    Parameters
+    ----------
+    folder
+        The comparison's folder, where ``compare`` cached each run.
+    result
+        Its result, before :func:`merge_reused` adds the files of the rows read back.
+
+    Returns
+    -------
+    dict
+        Per method run (or loaded from the cache), its runs, as ``meta["runs"]`` lists them.
+    """
+    return {m: [MethodRun.from_json(json.loads((folder / f).read_text())) for f in files]
+            for m, files in result["meta"]["runs"].items() if files}
 
 
 def _cached_seeds(folder: Path, method: str, seeds: list[int]) -> list[int]:
@@ -144,7 +400,8 @@ def _bench_section(bench: dict[str, Any] | None) -> list[str]:
     ]
 
 
-def _ch4_section(ch4: dict[str, Any] | None, figures: list[str]) -> list[str]:
+def _ch4_section(ch4: dict[str, Any] | None, figures: list[str],
+                 read_from: str | None = None, lost: Sequence[str] = ()) -> list[str]:
     if ch4 is None:
         return ["No `uwl reproduce ch4-rl` summary was given."]
     rows = ["| D | convergence (mean over seeds ± sd) | spread over states | secondary "
@@ -183,6 +440,12 @@ def _ch4_section(ch4: dict[str, Any] | None, figures: list[str]) -> list[str]:
                     "learning spreads a rewarded action to states whose own best action "
                     "differs, which keeps their probabilities spread.")
         + f" Besides, {effects}.", ""]
+    if read_from is not None:
+        text += [f"This summary was read back from `{read_from}` (`--reuse`, no `--ch4` "
+                 "given), as an earlier run of this generator stored it; linear "
+                 "reward-inaction does not use uwl's learner. Its figures are those that run "
+                 "left beside this page" + (f"; not found there: {', '.join(lost)}" if lost
+                                            else "") + ".", ""]
     for f in figures:
         text.append(f"![{Path(f).stem}]({f})")
     return text
@@ -191,8 +454,42 @@ def _ch4_section(ch4: dict[str, Any] | None, figures: list[str]) -> list[str]:
 def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, list[int]]],
               docs: Path, bench: dict[str, Any] | None, ch4: dict[str, Any] | None,
               ch4_figures: list[str], budget: Budget = FULL, seeds: int = 3,
-              sb3_seeds: int = 3) -> Path:
-    """Write ``docs/comparison.md`` from the comparison results of each preference."""
+              sb3_seeds: int = 3, ch4_from: str | None = None,
+              ch4_lost: Sequence[str] = ()) -> Path:
+    """Write ``docs/comparison.md`` from the comparison results of each preference.
+
+    Parameters
+    ----------
+    results
+        Per preference, the comparison (:func:`uwl.lab.compare.harness.compare`, with the
+        rows read back by :func:`merge_reused`, whose ``meta["reused"]`` the method section
+        reports).
+    wanted
+        Per preference, per method, the seeds planned; those without a run are reported.
+    docs
+        The folder of the page.
+    bench
+        ``uwl bench --vs sac``'s JSON output, or ``None``.
+    ch4
+        ``uwl reproduce ch4-rl``'s summary, or ``None``.
+    ch4_figures
+        Its figures, relative to ``docs``.
+    budget
+        The comparison's budget.
+    seeds
+        The seeds of uwl, LRI, TAMER, COACH and the oracle.
+    sb3_seeds
+        The seeds of SAC and PPO.
+    ch4_from
+        The file ``ch4`` was read back from, if it was.
+    ch4_lost
+        Its figures that were not found.
+
+    Returns
+    -------
+    Path
+        The page written.
+    """
     b = budget
     lri = LriConfig()
     lines = [
@@ -268,6 +565,7 @@ def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, li
         "learning) over its environment steps, one torch thread. The runs shared a 2-core "
         "machine with other work, so absolute times are inflated by an amount that varied; "
         "the side-by-side `uwl bench --vs sac` below is the fair comparison.",
+        *_reuse_lines(results),
         "",
     ]
     for pref, result in results.items():
@@ -293,7 +591,18 @@ def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, li
                           f"{min(REGRET_FROM, b.regret_walks)}-{b.regret_walks} its mean reward "
                           f"was {mean_r:.3f} (the top step is 1), against the oracle's "
                           f"{_oracle_mean(result, seed, b):.3f} on the same starts."]
-        lines += ["", f"![{pref} learning curves]({FIGURES / (pref + '.png')})", ""]
+        reused = [m for m in ALL_METHODS if m in (result["meta"].get("reused") or {})]
+        if any(isinstance(result.get(m), dict) and result[m].get("seeds") for m in ALL_METHODS):
+            lines += ["", f"![{pref} learning curves]({FIGURES / (pref + '.png')})", ""]
+            if reused:
+                lines += [f"{_names(reused)}: read back with `--reuse`, drawn from their "
+                          "stored success per block of 10 walks (dashed, a marker where each "
+                          "block ends) and, on the right, their regret over walks "
+                          f"1-{b.regret_walks} (one marker at walk {b.regret_walks} per seed); "
+                          "the file keeps no per-walk record.",
+                          ""]
+        else:
+            lines += ["", "No learning-curve figure: no method has a run.", ""]
     missing = [line for pref, result in results.items()
                for line in _missing(pref, result, wanted[pref], b)]
     lines += ["## What did not finish", ""]
@@ -305,7 +614,7 @@ def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, li
     lines += ["", "## Compute per step, side by side: `uwl bench --vs sac`", "",
               *_bench_section(bench), "",
               "## Linear reward-inaction on its own protocol: `uwl reproduce ch4-rl`", "",
-              *_ch4_section(ch4, ch4_figures), "",
+              *_ch4_section(ch4, ch4_figures, ch4_from, ch4_lost), "",
               "## Choices where the issue and the thesis are silent", "",
               "- 4.4.1 gives both H = 0.7 and \"learning rate η is 0.1\". Since 4-10 defines "
               "η from H and the maturity of the action, we use 4-10 with H = 0.7; a fixed "
@@ -343,6 +652,12 @@ def write_doc(results: dict[str, dict[str, Any]], wanted: dict[str, dict[str, li
               "--out runs/reproduce/ch4-rl",
               f"python -m uwl.lab.docgen.comparison --seeds {seeds} --sb3-seeds {sb3_seeds} "
               "--bench runs/bench-vs-sac.json --ch4 runs/reproduce/ch4-rl",
+              "# or rerun only uwl (and TAMER and COACH where this page's JSON lacks them),",
+              "# reading every other method's rows, and the ch4-rl summary, back from this",
+              "# page's JSON (--reuse-methods M ... to choose which; bench times uwl, so",
+              "# rerun it)",
+              f"python -m uwl.lab.docgen.comparison --seeds {seeds} --sb3-seeds {sb3_seeds} "
+              "--bench runs/bench-vs-sac.json --reuse docs/comparison.json",
               "```", ""]
     path = docs / "comparison.md"
     path.write_text("\n".join(lines))
@@ -369,7 +684,24 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--quick", action="store_true",
                         help="the tiny budget of uwl compare --quick (checks the generator)")
+    parser.add_argument("--reuse", type=Path, default=None, metavar="JSON",
+                        help="read the rows of --reuse-methods back from an earlier "
+                        "comparison.json instead of loading or running them; without --ch4, "
+                        "its ch4-rl summary too")
+    parser.add_argument("--reuse-methods", nargs="+", choices=ALL_METHODS, default=None,
+                        metavar="M", help="the methods --reuse reads back (default: every "
+                        "method but uwl-AR that the file holds); one of "
+                        f"{', '.join(ALL_METHODS)}")
     args = parser.parse_args(argv)
+    budget = QUICK if args.quick else FULL
+    if args.reuse_methods is not None and args.reuse is None:
+        raise UwlInputError("--reuse-methods needs --reuse JSON")
+    reuse: dict[str, dict[str, dict[str, Any]]] = {p: {} for p in PREFERENCES}
+    earlier: dict[str, Any] = {}
+    source = ""
+    if args.reuse is not None:
+        reuse, earlier = load_reuse(args.reuse, budget, args.reuse_methods)
+        source = _shown(args.reuse)
     torch.set_num_threads(1)
     figures = args.docs / FIGURES
     figures.mkdir(parents=True, exist_ok=True)
@@ -387,17 +719,40 @@ def main(argv: list[str] | None = None) -> int:
         wanted[pref] = {m: sb3 for m in SB3_SETTINGS}
         if args.cached_only:
             wanted[pref].update({m: seeds for m in ALL_METHODS if m not in SB3_SETTINGS})
+        reused = reuse[pref]
+        for m in reused:
+            wanted[pref][m] = sb3 if m in SB3_SETTINGS else seeds
+        run_here = [m for m in ALL_METHODS if m not in reused]
         results[pref] = compare(pref, seeds, folder, quick=args.quick, jobs=args.jobs,
-                                seeds_by_method=by_method)
-        shutil.copyfile(folder / "learning_curve.png", figures / f"{pref}.png")
+                                methods=run_here, seeds_by_method=by_method, figures=False)
+        runs = _runs_of(folder, results[pref])
+        if reused:
+            merge_reused(results[pref], reused,
+                         earlier["preferences"][pref].get("meta", {}),
+                         {m: wanted[pref][m] for m in reused}, budget, source)
+            print(f"{pref}: read back {', '.join(reused)} from {source}")
+        stored = {m: results[pref][m] for m in reused}
+        if runs or any(rows.get("seeds") for rows in stored.values()):
+            plot_learning_curves(runs, figures / f"{pref}.png",
+                                 results[pref]["meta"]["preference"], budget, stored)
     bench = json.loads(args.bench.read_text()) if args.bench else None
     ch4 = None
     ch4_figures: list[str] = []
+    ch4_from: str | None = None
+    ch4_lost: list[str] = []
     if args.ch4:
         ch4 = json.loads((args.ch4 / "summary.json").read_text())
         for name in ch4.get("figures", []):
             shutil.copyfile(args.ch4 / name, figures / f"ch4-{name}")
             ch4_figures.append(str(FIGURES / f"ch4-{name}"))
+    elif earlier.get("ch4_rl"):
+        ch4, ch4_from = earlier["ch4_rl"], source
+        for name in ch4.get("figures", []):
+            if (figures / f"ch4-{name}").is_file():
+                ch4_figures.append(str(FIGURES / f"ch4-{name}"))
+            else:
+                ch4_lost.append(f"ch4-{name}")
+        print(f"read the ch4-rl summary back from {source}")
     compact = {"generated_by": "python -m uwl.lab.docgen.comparison",
                "preferences": {p: {"ratios": r["ratios"], "meta": r["meta"],
                                    **{m: {k: v for k, v in r[m].items() if k in KEEP}
@@ -407,8 +762,8 @@ def main(argv: list[str] | None = None) -> int:
                "ch4_rl": None if ch4 is None else {k: v for k, v in ch4.items()
                                                    if k != "headline"}}
     (args.docs / "comparison.json").write_text(json.dumps(compact, indent=1) + "\n")
-    path = write_doc(results, wanted, args.docs, bench, ch4, ch4_figures,
-                     QUICK if args.quick else FULL, args.seeds, args.sb3_seeds)
+    path = write_doc(results, wanted, args.docs, bench, ch4, ch4_figures, budget, args.seeds,
+                     args.sb3_seeds, ch4_from, ch4_lost)
     print(f"wrote {path}")
     return 0
 
