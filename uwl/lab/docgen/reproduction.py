@@ -432,9 +432,12 @@ def write_page(runs: Path, docs: Path, other: Path | None = None,
         header += ["uwl's default: median (spread)", "verdict"]
         alt_counts = ", ".join(f"`{n}` {len(v['seeds'])} seeds" for n, v in alt.items()
                                if v is not None)
-        lines.append(f"- uwl's default method (normalised steps, probes along the control "
-                     f"axes with a wait per memory cell, ties replace, small initial output "
-                     f"weights; `docs/choices.md`) beside it, where it was run: {alt_counts} "
+        lines.append(f"- uwl's default method (`LearnerConfig()`: normalised steps, probes "
+                     f"along the control axes, ties replace, small initial output weights, "
+                     f"and hindsight with the probing and memory rules that came with it: "
+                     f"excursions from a flat area, probe waits shared by blocks of cells, a "
+                     f"hold at the walk's best reward, targets within 0.8 K, the secant "
+                     f"step; `docs/choices.md`) beside it, where it was run: {alt_counts} "
                      "(a `-` marks a protocol not run with it).")
     lines += ["", "## Verdicts", ""]
     rows = []
@@ -546,7 +549,12 @@ TRIED = [
     "lower successes median 0); the small initial output weights on the one-peak seeds "
     "(among 0-19 and 100-119) whose field pointed into a wall from walk 1. The held-out "
     "section shows them on seeds 100-119 all the same, which therefore are not wholly "
-    "untouched for `ch5-one-peak`.",
+    "untouched for `ch5-one-peak`. Hindsight and the rules that came with it were chosen "
+    "on one peak (seeds 0-19), the corridor (seeds 0-39) and random preferences, and "
+    "checked on these protocols on seeds 0-19 and 100-119 before they became the default; "
+    "they cost one claim the default without them kept (*A fails to stop at the lower "
+    "peak*: System A, no longer slow in the new region, stops too) and gain two (*A-R "
+    "stops at the lower peak*; *A-R keeps the upper peak as A does*), `docs/choices.md`.",
     "- The simulated clicking person was changed before these runs from one who penalised "
     "a robot standing still (7.8 penalising and 0.9 rewarding clicks per 100 steps against "
     "the thesis's 6.0 and 2.4; the robot then learnt to stand still, as rule 6-4 makes the "
