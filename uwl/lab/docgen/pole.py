@@ -283,6 +283,16 @@ def _foresight_row(name: str, c: dict[str, Any], labels: dict[str, str],
             f"{_sci(regret)} | {_fmt(ratio, 0) if ratio is not None else '—'} |")
 
 
+
+def _dither_line(row: dict[str, Any] | None) -> str:
+    """What rules 8-6 and 8-7 with dither did on the Lyapunov reward, as a clause."""
+    if not row:
+        return ""
+    n = len(row["seeds"])
+    return (f": with it they balanced on {row['balanced']} of {n} seeds"
+            + (f" (held out: {_held_out(row)[0]} of {_held_out(row)[1]})"
+               if row["balanced"] else ""))
+
 def render_foresight(summary: dict[str, Any]) -> list[str]:
     """The section on the runs with foresight: the verdict, the parts one by one."""
     from uwl.lab.reproduce.ch8_pole import CEILING, CHOICE_SEEDS, DITHER, LYAPUNOV_SCALE
@@ -386,13 +396,15 @@ def render_foresight(summary: dict[str, Any]) -> list[str]:
            f"on {configs['greedy-lyapunov']['balanced']} of "
            f"{len(configs['greedy-lyapunov']['seeds'])} seeds." if "greedy-lyapunov" in
            configs else "")
-        + " The data: with that reward rules 8-6 and 8-7 still fall (table), since on a "
-        "plant whose state moves on every step, ΔR across the states of one cell measures "
+        + " The data: with that reward rules 8-6 and 8-7 alone still fall (table), since on "
+        "a plant whose state moves on every step, ΔR across the states of one cell measures "
         "mostly where in the cell the plant was, and a continuous reward is never quiet, "
-        "so the probes never fire. The advantage rule compares each move's ΔR with the "
-        "average ΔR of its cell's moves (what the cell's current output achieves there) and "
-        "moves the target a share of the way towards a move that beats it; dither, "
-        "Gaussian noise on every move, gives it other moves to compare.")
+        "so the probes never fire. Dither, Gaussian noise on every move, gives the rules "
+        "other moves to compare"
+        + _dither_line(configs.get("AR-lyap-dither"))
+        + "; the advantage rule compares each move's ΔR with the average ΔR of its cell's "
+        "moves (what the cell's current output achieves there) and moves the target a "
+        "share of the way towards a move that beats it.")
     add("")
     add(f"Each part on its own, same starts, uwl A-R; held out: the seeds other than "
         f"{', '.join(str(s) for s in CHOICE_SEEDS)}, on which s, the dither and the shares "
@@ -666,8 +678,10 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
     def count(name: str) -> int:
         return len(configs[name]["seeds"]) if name in configs else 0
 
-    add("- **uwl**: the library's default configuration (normalised steps and probes, "
-        "`docs/choices.md`) for System A and A-R, with rule 8-7 through (8-9) and with "
+    add("- **uwl**: the library's default configuration (`LearnerConfig()`: normalised "
+        "steps, probes, and the probing and memory rules that came with hindsight, "
+        "`docs/choices.md`; hindsight itself is off on a plant whose state a step cannot "
+        "move anywhere) for System A and A-R, with rule 8-7 through (8-9) and with "
         f"rule 8-6 alone, on {_seeds(count('AR'))}; the thesis's faithful method on "
         f"{_seeds(count('AR-faithful'))}; A-R with momentum {MOMENTUM} inside both threads "
         f"on {_seeds(count('AR-momentum'))}; the 4-state variant with A-R on "
