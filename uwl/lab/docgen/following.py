@@ -178,9 +178,11 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "`docs/choices.md`. The thesis's robot is limited to 500 mm/s and π/4 rad/s; the "
         "fast one (1500 mm/s, π/2 rad/s, 600 mm/s²) is our assumption.",
         "",
-        "The first three columns learn with uwl's default configuration. The last two "
-        "learn with `LearnerConfig(credit_move=\"realised\", target_limit=0.2, "
-        "lookahead=5)`: a move that gained, or was clicked for, is stored as the control "
+        "The first three columns learn with uwl's default without hindsight "
+        "(`LearnerConfig.without_hindsight()`, the base the robot's arms were chosen on; "
+        "the secant step measured worse on the robot, `docs/choices.md`). The last two "
+        "learn with it and `credit_move=\"realised\", target_limit=0.2, lookahead=5`: a "
+        "move that gained, or was clicked for, is stored as the control "
         "that makes the move the robot made (`h(x, x' - x)`, the estimated move), not the "
         "control it asked for; every target is kept within 100 mm per step; and the "
         "learner acts on where its field leads in 5 steps on the plant's model, within the "

@@ -260,11 +260,13 @@ def render(summary: dict[str, Any], figures: str) -> str:
         "## Results",
         "",
         "All methods meet the same people, in the same order, from the same starts. The "
-        "learner is uwl's default but for its probes, a whole `K` along one axis after two "
+        "learner is uwl's default without hindsight (`LearnerConfig.without_hindsight()`, "
+        "the base its probes were chosen on) but for its probes, a whole `K` along one "
+        "axis after two "
         "quiet steps (`exploration = 1.0`, `exploration_after = 2`), chosen on seeds 100-102, "
         "which the reported seeds do not include: a pass lasts about 15 steps, too few for "
         "the default's probes of 0.3 K after ten quiet steps; the `uwl-default` column is "
-        "that default. SAC (stable-baselines3's defaults) runs on the first "
+        "that base. SAC (stable-baselines3's defaults) runs on the first "
         f"{b['sac_seeds']} seeds only, for its cost, learning online from the graded ΔR of "
         f"the robot's own move through the same meetings, repeated until {b['sac_steps']} "
         "steps; its columns are its first 40 walks, as uwl's are.",

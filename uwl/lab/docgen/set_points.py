@@ -145,7 +145,8 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
                            + ("s" if need - v["competent"] > 1 else "")))
     if verdicts:
         add("Against the target of 9 of 10 seeds, uwl with the advantage rule: "
-            + "; ".join(verdicts) + ". uwl's default rules reach and hold none of the goals. "
+            + "; ".join(verdicts) + ". uwl's default rules (without hindsight) reach and "
+            "hold none of the goals. "
             "Holding is not yet every walk's: after competence some walks still fail (the "
             "last walks' rates above), where LQR holds every one.")
         add("")
@@ -184,8 +185,10 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         "inside the goal region, where the reward is flat, so holding is not disturbed), "
         "and probes of the whole K where the reward is quiet (a plant pinned at a wall of "
         "its box, whose ΔR is 0 there).")
-    add("- **uwl default**: `LearnerConfig()`, rules 8-6 and 8-7 through each plant's "
-        "inverse model.")
+    add("- **uwl default**: `LearnerConfig.without_hindsight()`, rules 8-6 and 8-7 through "
+        "each plant's inverse model: uwl's default without hindsight and the rules that "
+        "came with it, the base the advantage rule was chosen on (hindsight itself is off "
+        "on a second-order plant).")
     add("- **LQR**: `uwl.models.lqr_controller` at the set point and the control that "
         "holds it, with the reward's Q and R: the model-based reference.")
     sac = [f"{PLANTS[v['plant']].split(' (')[0]} (seeds "
