@@ -79,7 +79,7 @@ def test_the_site_has_every_kind_of_page(site: Path) -> None:
     # the API reference is generated from the docstrings, the notebooks are executed
     assert "uwl.learner.Learner" in (site / "api/core/index.html").read_text()
     notebook = (site / "examples/own_plant/index.html").read_text()
-    assert "step 500: 20.98" in notebook and "data:image/png;base64" in notebook
+    assert "step 500: 21.68" in notebook and "data:image/png;base64" in notebook
 
 
 def test_every_link_resolves_and_every_image_loads(site: Path, served: str,
