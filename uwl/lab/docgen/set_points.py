@@ -33,6 +33,16 @@ PLANTS = {"mass-spring-damper": "mass-spring-damper to 0.5 m (LinearPlant)",
           "pendulum-upright": "pendulum upright (CasadiPlant)"}
 
 
+
+def _default_line(results: dict[str, Any]) -> str:
+    """How many seeds uwl's default rules, without the advantage rule, brought to each goal."""
+    rows = [v for v in results.values() if v["method"] == "uwl-default"]
+    if not any(v["competent"] for v in rows):
+        return "uwl's default rules (8-6 and 8-7) reach and hold none of the goals."
+    return ("uwl's default rules (8-6 and 8-7) reach and hold the goal on "
+            + "; ".join(f"{PLANTS[v['plant']].split(' (')[0]}: {v['competent']} of "
+                        f"{len(v['seeds'])}" for v in rows) + ".")
+
 def plot_successes(summary: dict[str, Any], path: Path) -> Path:
     """One panel per plant and method: each seed a row, each walk a square, dark where
     the walk held the goal."""
@@ -145,9 +155,8 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
                            + ("s" if need - v["competent"] > 1 else "")))
     if verdicts:
         add("Against the target of 9 of 10 seeds, uwl with the advantage rule: "
-            + "; ".join(verdicts) + ". uwl's default rules (without hindsight) reach and "
-            "hold none of the goals. "
-            "Holding is not yet every walk's: after competence some walks still fail (the "
+            + "; ".join(verdicts) + ". " + _default_line(results)
+            + " Holding is not yet every walk's: after competence some walks still fail (the "
             "last walks' rates above), where LQR holds every one.")
         add("")
     sac_walks = int(summary.get("sac_walks", summary["walks"]))
@@ -185,10 +194,10 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         "inside the goal region, where the reward is flat, so holding is not disturbed), "
         "and probes of the whole K where the reward is quiet (a plant pinned at a wall of "
         "its box, whose ΔR is 0 there).")
-    add("- **uwl default**: `LearnerConfig.without_hindsight()`, rules 8-6 and 8-7 through "
-        "each plant's inverse model: uwl's default without hindsight and the rules that "
-        "came with it, the base the advantage rule was chosen on (hindsight itself is off "
-        "on a second-order plant).")
+    add("- **uwl default**: `LearnerConfig()`, rules 8-6 and 8-7 through each plant's "
+        "inverse model (hindsight itself is off on a second-order plant, whose state a "
+        "step cannot move anywhere; the probing and memory rules that came with it are "
+        "on).")
     add("- **LQR**: `uwl.models.lqr_controller` at the set point and the control that "
         "holds it, with the reward's Q and R: the model-based reference.")
     sac = [f"{PLANTS[v['plant']].split(' (')[0]} (seeds "

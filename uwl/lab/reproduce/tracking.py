@@ -73,7 +73,7 @@ def advantage_config() -> LearnerConfig:
     """uwl's configuration for set points: the advantage rule with its targets kept within
     0.8 K, dither of 0.2 K after a step whose reward fell, probes of the whole K where the
     plant is pinned at a wall."""
-    return replace(LearnerConfig.without_hindsight(), selection="advantage",
+    return replace(LearnerConfig(), selection="advantage",
                    advantage_ceiling=CEILING, dither=0.2, dither_when="falling",
                    exploration=1.0)
 
@@ -140,7 +140,7 @@ def run_set_point(name: str, method: str, seed: int, walks: int = WALKS,
     else:
         cfg = config if config is not None else (
             advantage_config() if method == "uwl-advantage"
-            else LearnerConfig.without_hindsight())
+            else LearnerConfig())
         controller = Learner(plant, cfg, seed=seed, resolution=resolution)
     protocol = WalkProtocol(walks=walks, steps=steps, slope_starts=walks,
                             hold=min(HOLD, steps))
