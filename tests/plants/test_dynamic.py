@@ -31,14 +31,18 @@ def test_lqr_reaches_and_holds_every_set_point(name: str) -> None:
     assert all(w.success for w in walks)
 
 
-@pytest.mark.parametrize(("build", "seed"), [(dc_motor, 1), (mass_spring_damper, 8)])
-def test_the_advantage_rule_learns_to_hold_a_set_point(build, seed: int) -> None:
-    # measured: both become competent (3 walks held in a row) within 6 walks of 200 steps
-    sp = build()
-    learner = Learner(sp.plant, advantage_config(), seed=seed, resolution=20)
-    walks = run_walks(learner, sp.plant, RewardTeacher(sp.plant.reward),
-                      WalkProtocol(walks=6, steps=200, slope_starts=6, hold=20), seed=seed)
-    assert competence([w.success for w in walks]) is not None
+@pytest.mark.parametrize("build", [dc_motor, mass_spring_damper])
+def test_the_advantage_rule_learns_to_hold_a_set_point(build) -> None:
+    # measured on a coarse memory (20 cells per axis) and 10 walks of 200 steps: competent
+    # (3 walks held in a row) on 6 and 4 of seeds 0-7; the set points page runs the full size
+    competent = 0
+    for seed in range(8):
+        sp = build()
+        learner = Learner(sp.plant, advantage_config(), seed=seed, resolution=20)
+        walks = run_walks(learner, sp.plant, RewardTeacher(sp.plant.reward),
+                          WalkProtocol(walks=10, steps=200, slope_starts=6, hold=20), seed=seed)
+        competent += competence([w.success for w in walks]) is not None
+    assert competent >= 4
 
 
 def test_competence_by_hand() -> None:
