@@ -111,7 +111,25 @@ def run_all(preference: str, seeds: Sequence[int], out: Path, budget: Budget,
 
 
 # -- measuring ------------------------------------------------------------------------------
-def _ci(values: Sequence[float | int | None]) -> dict[str, float] | None:
+CI_KEYS = ("walks_to_competence", "steps_to_competence", "regret_40", "regret_after_5",
+           "compute_s_per_step")
+"""The per-seed lists of a method's summary that get a mean with its 95% interval."""
+
+
+def summary_ci(values: Sequence[float | int | None]) -> dict[str, float] | None:
+    """The mean of the values that are not ``None`` and its 95% interval, rounded, as a
+    summary's ``ci`` holds it; ``None`` where there is none.
+
+    Parameters
+    ----------
+    values
+        One value per seed, ``None`` where a seed has none (never competent, say).
+
+    Returns
+    -------
+    dict or None
+        :class:`uwl.analysis.competence.MeanCI`'s fields, each to 6 decimals.
+    """
     got: MeanCI | None = mean_ci([float(v) for v in values if v is not None])
     return None if got is None else {k: round(v, 6) for k, v in asdict(got).items()}
 
@@ -149,10 +167,8 @@ def method_summary(runs: list[MethodRun], budget: Budget) -> dict[str, Any]:
         "competent_seeds": sum(c is not None for c in walks),
         "stopped_at_deadline": [bool(r.extra.get("stopped_at_deadline")) for r in runs],
         "settings": runs[0].settings if runs else {},
-        "ci": {"walks_to_competence": _ci(walks), "steps_to_competence": _ci(steps),
-               "regret_40": _ci(regret), "regret_after_5": _ci(regret_after),
-               "compute_s_per_step": _ci(compute)},
     }
+    out["ci"] = {key: summary_ci(out[key]) for key in CI_KEYS}
     extra = [r.extra for r in runs if r.extra]
     if extra:
         out["extra"] = extra

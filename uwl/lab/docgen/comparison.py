@@ -29,21 +29,21 @@ import json
 import math
 import shutil
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from uwl.analysis.competence import mean_ci
 from uwl.baselines.lri import LriConfig
 from uwl.errors import UwlInputError
 from uwl.lab.compare.figures import plot_learning_curves
 from uwl.lab.compare.harness import (
+    CI_KEYS,
     LABELS,
     REGRET_FROM,
     TARGETS,
     compare,
     describe,
     ratios,
+    summary_ci,
     table,
 )
 from uwl.lab.compare.runs import (
@@ -63,9 +63,6 @@ KEEP = ("seeds", "walks_to_competence", "steps_to_competence", "regret_40", "reg
         "window_success")
 """The per-seed lists of each method that ``docs/comparison.json`` keeps, and that
 ``--reuse`` reads back."""
-CI_KEYS = ("walks_to_competence", "steps_to_competence", "regret_40", "regret_after_5",
-           "compute_s_per_step")
-"""The lists :func:`uwl.lab.compare.harness.method_summary` gives a 95% interval."""
 
 
 def _shown(path: Path) -> str:
@@ -98,11 +95,7 @@ def _rows_summary(rows: Mapping[str, Any], seeds: Sequence[int]) -> dict[str, An
     """
     keep = [i for i, s in enumerate(rows["seeds"]) if s in seeds]
     out: dict[str, Any] = {k: [rows[k][i] for i in keep] for k in KEEP}
-    ci: dict[str, dict[str, float] | None] = {}
-    for key in CI_KEYS:
-        got = mean_ci([float(v) for v in out[key] if v is not None])
-        ci[key] = None if got is None else {k: round(v, 6) for k, v in asdict(got).items()}
-    out["ci"] = ci
+    out["ci"] = {key: summary_ci(out[key]) for key in CI_KEYS}
     out["competent_seeds"] = sum(c is not None for c in out["walks_to_competence"])
     return out
 

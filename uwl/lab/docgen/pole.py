@@ -288,10 +288,9 @@ def _dither_line(row: dict[str, Any] | None) -> str:
     """What rules 8-6 and 8-7 with dither did on the Lyapunov reward, as a clause."""
     if not row:
         return ""
-    n = len(row["seeds"])
-    return (f": with it they balanced on {row['balanced']} of {n} seeds"
-            + (f" (held out: {_held_out(row)[0]} of {_held_out(row)[1]})"
-               if row["balanced"] else ""))
+    balanced, held = _held_out(row)
+    return (f": with it they balanced on {row['balanced']} of {len(row['seeds'])} seeds"
+            + (f" (held out: {balanced} of {held})" if row["balanced"] else ""))
 
 def render_foresight(summary: dict[str, Any]) -> list[str]:
     """The section on the runs with foresight: the verdict, the parts one by one."""
