@@ -13,9 +13,11 @@ One module per concept:
 - :mod:`~plants.pioneer.simulation`: the world the loop drives in simulation;
 - :mod:`~plants.pioneer.plant`: the social positioning plant on the robot;
 - :mod:`~plants.pioneer.teacher`: teachers who judge the robot's true position;
+- :mod:`~plants.pioneer.braking`: how far the gap closes while the robot brakes;
 - :mod:`~plants.pioneer.metrics`: social-navigation measures of a run.
 """
 
+from plants.pioneer.braking import closure_mm
 from plants.pioneer.controller import ControllerParams, SocialController, SpeedProfile
 from plants.pioneer.estimation import Estimate, WindowEstimator
 from plants.pioneer.loop import (
@@ -26,6 +28,7 @@ from plants.pioneer.loop import (
     RawSample,
     RobotIO,
     SocialPositioningBehaviour,
+    approach_speeds,
     closing_speed,
     coordinate,
 )
@@ -78,7 +81,9 @@ __all__ = [
     "WalkerParams",
     "WindowEstimator",
     "World",
+    "approach_speeds",
     "closing_speed",
+    "closure_mm",
     "coordinate",
     "measure",
     "reacting",

@@ -19,12 +19,15 @@ Behaviours are pluggable: anything with a ``name`` and ``run(board) -> Proposal 
 Choices (the thesis is silent)
     The proximity is the sonar's range to the nearest body; without a sonar, the tether's
     ``|q|`` less the robot's and a person's body radii (250 and 200 mm). The emergency stop
-    fires when the robot, closing on the person, could not stop ``margin_mm = 150`` mm
-    short of them: its braking distance at 300 mm/s² and one tick of lag count (a fixed
-    threshold of 150 mm let a robot reversing at 400 mm/s into the person hit them before
-    it stopped, and then held it there). It also vetoes a command that would close on
-    the person inside that distance, so that a robot stopped beside a person may move
-    away but not creep into them. It stops the robot: ``(0, 0)``.
+    fires when the robot, braking now, could not stop ``margin_mm = 150`` mm short of the
+    person: its braking distance at 300 mm/s² and one tick of lag count, less what the
+    person covers meanwhile, taken by default to keep their pace (a fixed threshold of
+    150 mm let a robot reversing at 400 mm/s into the person hit them before it stopped,
+    and then held it there). ``person_decel`` instead takes them to brake, as a walker
+    who stops or turns a corner does (:mod:`plants.pioneer.braking`). It also
+    vetoes a command that would close on the person inside that distance, so that a
+    robot stopped beside a person may move away but not creep into them. It stops the
+    robot: ``(0, 0)``.
 """
 
 from __future__ import annotations
@@ -36,6 +39,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from plants.pioneer.braking import closure_mm
 from plants.pioneer.controller import SocialController
 from plants.pioneer.estimation import Estimate, WindowEstimator
 from plants.pioneer.sensor import Readings, TetherSensor
@@ -69,6 +73,13 @@ class RobotIO(Protocol):
         ...
 
 
+PERSON_DECEL_MM_S2 = 0.0
+"""The emergency stop's default ``person_decel``: the person keeps their velocity, so that
+the stop judges the gap by the closing speed alone. A positive value keeps more in hand
+for a person who stops or turns a corner, at a cost in how closely the robot follows
+(``docs/choices.md``)."""
+
+
 @dataclass(frozen=True)
 class Proposal:
     """A behaviour's wish: a displacement over one step, or a stop."""
@@ -100,6 +111,10 @@ class Blackboard:
     closing_mm_s: float = 0.0
     """How fast the robot closes on the person (mm/s), :func:`closing_speed`; negative
     when the gap grows."""
+    toward_mm_s: float = 0.0
+    """The robot's own speed towards the person (mm/s), :func:`approach_speeds`."""
+    away_mm_s: float = 0.0
+    """The person's speed away from the robot (mm/s), :func:`approach_speeds`."""
     proposals: list[Proposal] = field(default_factory=list)
     """This tick's proposals."""
     chosen: Proposal | None = None
@@ -221,11 +236,17 @@ class SocialPositioningBehaviour:
 class EmergencyStop:
     """Stops the robot when it could not otherwise stop ``margin_mm`` short of the person.
 
-    It fires when the robot closes on the person (``c > 0``, :func:`closing_speed`: the
-    robot's velocity less the person's, along the line to them) and the proximity is under
-    the margin plus the distance the robot needs to stop: ``c · lag_s + c² / (2 decel)``.
-    A robot at rest, or moving away, is never stopped, so that a stop does not hold it
-    beside the person for ever.
+    It fires when the robot closes on the person and the proximity is under the margin
+    plus the most the gap can close while it brakes. With ``person_decel = 0`` (the
+    default) the person keeps their velocity: the robot closes at ``c``, its velocity
+    less the person's along the line to them (:func:`closing_speed`), and the gap closes
+    by ``c · lag_s + c² / (2 decel)``. With ``person_decel > 0`` the person may brake: the
+    robot moves towards them at ``toward`` and they away at ``away``
+    (:func:`approach_speeds`), and the gap closes by
+    :func:`~plants.pioneer.braking.closure_mm`, the robot braking at ``decel`` after
+    ``lag_s`` and the person at ``person_decel``; a robot moving away is not stopped. A
+    robot at rest is never stopped, so that a stop does not hold it beside the person for
+    ever.
 
     Parameters
     ----------
@@ -235,36 +256,64 @@ class EmergencyStop:
         The deceleration the robot brakes with (mm/s²).
     lag_s
         The time before a command acts (s).
+    person_decel
+        The deceleration the person may brake with along the line to the robot (mm/s²);
+        0 (:data:`PERSON_DECEL_MM_S2`) takes them to keep their velocity, ``inf`` to be
+        at rest already; 2000 covers a walker at 1.3 m/s who stops, or whose corner at
+        π/2 rad/s takes their pace off the line to the robot.
     """
 
     name = "emergency stop"
 
-    def __init__(self, margin_mm: float = 150.0, decel: float = 300.0, lag_s: float = 0.1):
-        if not (margin_mm >= 0 and decel > 0 and lag_s >= 0):
-            raise UwlInputError(f"margin_mm >= 0, decel > 0 and lag_s >= 0 are needed, got "
-                                f"{margin_mm!r}, {decel!r}, {lag_s!r}")
+    def __init__(self, margin_mm: float = 150.0, decel: float = 300.0, lag_s: float = 0.1,
+                 person_decel: float = PERSON_DECEL_MM_S2):
+        if not (margin_mm >= 0 and 0 < decel < math.inf and lag_s >= 0
+                and person_decel >= 0):
+            raise UwlInputError(f"margin_mm >= 0, finite decel > 0, lag_s >= 0 and "
+                                f"person_decel >= 0 are needed, got {margin_mm!r}, "
+                                f"{decel!r}, {lag_s!r}, {person_decel!r}")
         self.margin_mm, self.decel, self.lag_s = float(margin_mm), float(decel), float(lag_s)
+        self.person_decel = float(person_decel)
 
-    def threshold_mm(self, closing: float) -> float:
-        """The proximity under which a robot closing at ``closing`` mm/s is stopped.
+    def threshold_mm(self, toward: float, away: float = 0.0) -> float:
+        """The proximity under which a robot moving towards the person is stopped.
 
         Parameters
         ----------
-        closing
+        toward
             The robot's speed towards the person (mm/s).
+        away
+            The person's speed away from the robot (mm/s); negative when they come
+            towards it.
 
         Returns
         -------
         float
-            ``margin + c lag + c² / (2 decel)`` for ``c > 0``; ``-inf`` otherwise.
+            With ``person_decel = 0``: ``margin + c lag + c² / (2 decel)`` for
+            ``c = toward - away > 0``, else ``-inf``. Otherwise
+            ``margin + closure_mm(toward, away, ...)`` for ``toward > 0``, else ``-inf``.
+            With the person at rest both are ``margin + c lag + c² / (2 decel)``.
         """
-        if closing <= 0:
+        if self.person_decel == 0:
+            closing = toward - away
+            if closing <= 0:
+                return -math.inf
+            return self.margin_mm + closing * self.lag_s + closing ** 2 / (2 * self.decel)
+        if toward <= 0:
             return -math.inf
-        return self.margin_mm + closing * self.lag_s + closing ** 2 / (2 * self.decel)
+        return self.margin_mm + closure_mm(toward, away, self.decel, self.person_decel,
+                                           self.lag_s)
+
+    def _speeds(self, board: Blackboard) -> tuple[float, float]:
+        """The board's ``(toward, away)`` as :meth:`threshold_mm` takes them: with
+        ``person_decel = 0`` the closing speed alone, as ``(closing, 0)``."""
+        if self.person_decel == 0:
+            return board.closing_mm_s, 0.0
+        return board.toward_mm_s, board.away_mm_s
 
     def guard(self, board: Blackboard, command: tuple[float, float]) -> tuple[float, float]:
-        """The last word on the command: a command that would close on the person inside
-        the margin plus its braking distance becomes a stop.
+        """The last word on the command: a command that would move towards the person
+        inside the margin plus the gap's closure becomes a stop.
 
         :meth:`run` judges the robot's motion; this judges the motion asked for, so that a
         robot at rest beside the person cannot creep into them a tick at a time.
@@ -285,37 +334,39 @@ class EmergencyStop:
         if est is None or command == (0.0, 0.0):
             return command
         dist = float(np.hypot(*est.q))
-        asked = closing_speed(command[0], est, dist)
-        now = board.closing_mm_s
+        now, away = self._speeds(board)
+        asked = (closing_speed(command[0], est, dist) if self.person_decel == 0
+                 else approach_speeds(command[0], est, dist)[0])
         # the speed the command reaches by the time it acts, at most one lag of braking
         # acceleration beyond the present speed
         soon = min(asked, now + self.decel * self.lag_s) if asked > now else now
-        if board.proximity_mm < self.threshold_mm(soon):
+        if board.proximity_mm < self.threshold_mm(soon, away):
             board.chosen = Proposal(self.name, None, priority=float("inf"), override=True)
             return 0.0, 0.0
         return command
 
     def run(self, board: Blackboard) -> Proposal | None:
-        """An overriding stop when the robot closes on the person too fast for the gap.
+        """An overriding stop when the robot moves towards the person too fast for the gap.
 
         Parameters
         ----------
         board
-            The blackboard's ``proximity_mm``, ``closing_mm_s``.
+            The blackboard's ``proximity_mm`` and speeds (``closing_mm_s``, or
+            ``toward_mm_s`` and ``away_mm_s``).
 
         Returns
         -------
         Proposal or None
             A stop that overrides everything, or ``None``.
         """
-        if board.proximity_mm < self.threshold_mm(board.closing_mm_s):
+        if board.proximity_mm < self.threshold_mm(*self._speeds(board)):
             return Proposal(self.name, None, priority=float("inf"), override=True)
         return None
 
 
-def closing_speed(v: float, estimate: Estimate, dist: float) -> float:
-    """How fast the robot closes on the person (mm/s): the robot's velocity less the
-    person's, along the line from the robot to them; negative when the gap grows.
+def approach_speeds(v: float, estimate: Estimate, dist: float) -> tuple[float, float]:
+    """The robot's speed towards the person and the person's away from the robot (mm/s),
+    along the line from the robot to them.
 
     The person's velocity is App. VI's ``s_h`` over the window while they move, else 0.
 
@@ -330,8 +381,34 @@ def closing_speed(v: float, estimate: Estimate, dist: float) -> float:
 
     Returns
     -------
+    toward, away : float
+        The robot's velocity and the person's along the line; at ``dist <= 0``,
+        ``(|v|, 0)``.
+    """
+    if dist <= 0:
+        return abs(v), 0.0
+    line = np.asarray(estimate.q, dtype=np.float64) / dist
+    toward = float(v * line[0])
+    away = 0.0
+    if estimate.moving and estimate.window_s > 0:
+        away = float((estimate.s_h / estimate.window_s) @ line)
+    return toward, away
+
+
+def closing_speed(v: float, estimate: Estimate, dist: float) -> float:
+    """How fast the robot closes on the person (mm/s): the robot's velocity less the
+    person's, along the line from the robot to them; negative when the gap grows.
+
+    Parameters
+    ----------
+    v, estimate, dist
+        As :func:`approach_speeds`.
+
+    Returns
+    -------
     float
-        The closing speed (mm/s).
+        The closing speed (mm/s), ``toward - away`` of :func:`approach_speeds`; at
+        ``dist <= 0``, ``|v|``.
     """
     if dist <= 0:
         return abs(v)
@@ -429,6 +506,7 @@ class BehaviourLoop:
         b.proximity_mm = (raw.sonar_mm if raw.sonar_mm is not None
                           else dist - BODY_RADIUS_MM - PERSON_RADIUS_MM)
         b.closing_mm_s = closing_speed(raw.v, b.estimate, dist)
+        b.toward_mm_s, b.away_mm_s = approach_speeds(raw.v, b.estimate, dist)
 
     def cycle(self) -> tuple[float, float]:
         """One tick: clock, sampler, formatter, behaviours, coordinator, controller.

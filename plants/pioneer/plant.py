@@ -38,7 +38,12 @@ from numpy.typing import ArrayLike
 
 from plants.pioneer.controller import ControllerParams, SocialController
 from plants.pioneer.estimation import Estimate, WindowEstimator
-from plants.pioneer.loop import BehaviourLoop, EmergencyStop, SocialPositioningBehaviour
+from plants.pioneer.loop import (
+    PERSON_DECEL_MM_S2,
+    BehaviourLoop,
+    EmergencyStop,
+    SocialPositioningBehaviour,
+)
 from plants.pioneer.people import CorridorWalker, Person, ReactingWalker, StandingPerson
 from plants.pioneer.robot import Pose, RobotParams
 from plants.pioneer.sensor import TetherSensor
@@ -206,6 +211,9 @@ class PioneerSocialPositioning(SocialPositioning):
     odometry
         ``(scale, noise)`` of the reported speeds (:class:`~plants.pioneer.simulation.World`);
         ``(0, 0)`` reports the true speeds.
+    person_decel
+        The deceleration the emergency stop takes the person to brake with (mm/s²,
+        :class:`~plants.pioneer.loop.EmergencyStop`); 0 takes them to keep their pace.
 
     Raises
     ------
@@ -221,7 +229,7 @@ class PioneerSocialPositioning(SocialPositioning):
                  ticks_per_step: int = 10, trace: bool = False, walls: bool = False,
                  odometry: tuple[float, float] = (0.0, 0.0),
                  servo_gain: float | None = None, hold_place: bool = False,
-                 hold_credit: bool = False):
+                 hold_credit: bool = False, person_decel: float = PERSON_DECEL_MM_S2):
         super().__init__(preference)
         if not isinstance(ticks_per_step, int) or ticks_per_step < 1:
             raise UwlInputError(f"ticks_per_step must be an integer >= 1, got {ticks_per_step!r}")
@@ -236,6 +244,7 @@ class PioneerSocialPositioning(SocialPositioning):
         self.servo_gain = servo_gain
         self.hold_place = bool(hold_place)
         self.hold_credit = bool(hold_credit)
+        self.person_decel = float(person_decel)
         self.trace: TickTrace | None = TickTrace() if trace else None
         self.world: World | None = None
         self.loop: BehaviourLoop | None = None
@@ -278,7 +287,8 @@ class PioneerSocialPositioning(SocialPositioning):
             servo_gain=self.servo_gain)
         # the stop brakes as hard as this robot can and allows for its lag
         rp = self.robot_params
-        stop = EmergencyStop(decel=rp.accel, lag_s=rp.lag_ticks * rp.tick)
+        stop = EmergencyStop(decel=rp.accel, lag_s=rp.lag_ticks * rp.tick,
+                             person_decel=self.person_decel)
         self.loop = BehaviourLoop(self.world, [stop, self._social], self.controller,
                                   self.sensor, est, rp.tick)
         self._last = np.asarray(x, dtype=np.float64).copy()

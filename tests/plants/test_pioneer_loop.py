@@ -113,18 +113,20 @@ def test_a_robot_at_rest_or_backing_away_is_not_stopped() -> None:
 
 
 def _emergency_stop_wins(proximity: float, pushes: list[tuple[float, float, float, bool]],
-                         backward: bool, stop_at: int, v: float, qx: float) -> None:
+                         backward: bool, stop_at: int, v: float, qx: float,
+                         person_decel: float) -> None:
     robot = FakeRobot(_sample((qx, 300.0), sonar=proximity, v=v))
     behaviours: list[object] = [Push(f"user {i}", (x, y), pr, ov)
                                 for i, (x, y, pr, ov) in enumerate(pushes)]
     # the emergency stop anywhere in the order, behind users' own overrides too
-    behaviours.insert(min(stop_at, len(behaviours)), EmergencyStop())
+    stop = EmergencyStop(person_decel=person_decel)
+    behaviours.insert(min(stop_at, len(behaviours)), stop)
     ctl = SocialController(ControllerParams(backward=backward))
     loop = BehaviourLoop(robot, behaviours, ctl)
     v_cmd, w = loop.cycle()
     assert abs(v_cmd) <= 500.0 and abs(w) <= math.pi / 4
-    closing = loop.board.closing_mm_s
-    if proximity < EmergencyStop().threshold_mm(closing):
+    board = loop.board
+    if proximity < stop.threshold_mm(board.toward_mm_s, board.away_mm_s):
         assert (v_cmd, w) == (0.0, 0.0)
         assert loop.board.chosen is not None and loop.board.chosen.source == "emergency stop"
 
@@ -134,15 +136,15 @@ _situations = dict(
     pushes=st.lists(st.tuples(st.floats(-5e4, 5e4), st.floats(-5e4, 5e4),
                               st.floats(-1e9, 1e9), st.booleans()), max_size=6),
     backward=st.booleans(), stop_at=st.integers(0, 6), v=st.floats(-500.0, 500.0),
-    qx=st.floats(-2500.0, 2500.0))
+    qx=st.floats(-2500.0, 2500.0), person_decel=st.sampled_from([0.0, 1000.0, 2000.0, math.inf]))
 
 
 @settings(max_examples=300, deadline=None)
 @given(**_situations)
 def test_emergency_stop_wins(proximity: float,
                              pushes: list[tuple[float, float, float, bool]], backward: bool,
-                             stop_at: int, v: float, qx: float) -> None:
-    _emergency_stop_wins(proximity, pushes, backward, stop_at, v, qx)
+                             stop_at: int, v: float, qx: float, person_decel: float) -> None:
+    _emergency_stop_wins(proximity, pushes, backward, stop_at, v, qx, person_decel)
 
 
 @pytest.mark.slow
@@ -150,8 +152,9 @@ def test_emergency_stop_wins(proximity: float,
 @given(**_situations)
 def test_emergency_stop_wins_10000(proximity: float,
                                    pushes: list[tuple[float, float, float, bool]],
-                                   backward: bool, stop_at: int, v: float, qx: float) -> None:
-    _emergency_stop_wins(proximity, pushes, backward, stop_at, v, qx)
+                                   backward: bool, stop_at: int, v: float, qx: float,
+                                   person_decel: float) -> None:
+    _emergency_stop_wins(proximity, pushes, backward, stop_at, v, qx, person_decel)
 
 
 def test_closing_speed_is_relative_to_a_walking_person() -> None:
