@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from uwl.lab.docgen.following import main as write_page
@@ -57,3 +58,21 @@ def test_the_page_is_generated(runs: Path, tmp_path: Path) -> None:
     text = doc.read_text()
     assert "# Social positioning on the Pioneer" in text and "over 1 seeds" in text
     assert (tmp_path / "figures" / "following" / "fig7-6-replay-backward.png").exists()
+
+
+def test_the_braking_arms_stop_for_a_person_who_brakes(runs: Path) -> None:
+    import json
+
+    from plants.pioneer.loop import EmergencyStop
+    from uwl.lab.reproduce.robot import BRAKING_PERSON_DECEL, follow_plant
+
+    s = json.loads((runs / "follow-walking" / "summary.json").read_text())
+    assert {"robot-fast-braking-taught", "robot-fast-braking-realised"} <= set(s)
+    for arm, decel in (("robot-fast-braking-taught", BRAKING_PERSON_DECEL),
+                       ("robot-fast-braking-realised", BRAKING_PERSON_DECEL),
+                       ("robot-fast-taught", 0.0)):
+        plant = follow_plant(arm, 0)
+        plant.place(np.array([-700.0, 700.0]))
+        assert plant.loop is not None
+        stop = next(b for b in plant.loop.behaviours if isinstance(b, EmergencyStop))
+        assert stop.person_decel == decel

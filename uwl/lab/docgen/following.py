@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from uwl.checkpoint import atomic_write_bytes
+from uwl.lab.reproduce.robot import BRAKING_PERSON_DECEL
 
 FIGURES = {"ch7-moves": ("fig7-4-moves.png",),
            "ch7-pre-learnt": ("fig7-5-replay-forward.png", "fig7-6-replay-backward.png"),
@@ -38,11 +39,13 @@ def _s(d: dict[str, Any] | None, unit: str = "", digits: int = 0) -> str:
 
 LEARNER_NAMES = {"ideal": "ideal plant", "robot-thesis-limits": "robot, thesis's limits",
                  "robot-fast": "robot, fast", "ideal-realised": "ideal plant, realised move",
-                 "robot-fast-realised": "robot, fast, realised move"}
+                 "robot-fast-realised": "robot, fast, realised move",
+                 "robot-fast-braking-realised": "robot, fast, realised move, braking person"}
 TAUGHT_NAMES = {"robot-fast-taught": "fast", "robot-fast-forward-taught": "fast, forwards only",
                 "robot-fast-reacting-taught": "fast, reacting person",
                 "robot-thesis-limits-reacting-taught": "thesis's limits, reacting person",
-                "robot-fast-vi11-taught": "fast, VI-11 (before)"}
+                "robot-fast-vi11-taught": "fast, VI-11 (before)",
+                "robot-fast-braking-taught": "fast, braking person"}
 ALL_NAMES = {**LEARNER_NAMES, **{k: f"taught: {v}" for k, v in TAUGHT_NAMES.items()}}
 LEARNERS = tuple(LEARNER_NAMES)
 TAUGHT = tuple(TAUGHT_NAMES)
@@ -135,21 +138,47 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "## A pre-learnt behaviour replayed (Fig. 7-5, 7-6)",
         "",
         "A learner taught on the ideal plant (`one-peak`) is replayed, without learning, on "
-        "the robot beside a standing person; the goal is behind on the left. From ahead on "
-        "the right the straight line to the goal runs through the person; from ahead on the "
-        "left it passes them. Each cell: seeds that reach the top step; steps (s) to it; "
-        "the final distance to the taught place (mm); the path driven (mm); collisions.",
+        "the robot beside a standing person, with the thesis's controller (VI-11, 7-1) and "
+        "limits; the goal is behind on the left. From ahead on the right the straight line "
+        "to the goal runs through the person; from ahead on the left it passes them. The "
+        "learner is uwl's default without hindsight (`LearnerConfig.without_hindsight()`, "
+        "as on the robot's learning arms below; the figures are its replays) and, in the "
+        "last two rows, uwl's default. Each cell: seeds that reach the top step; steps (s) "
+        "to it; the final distance to the taught place (mm); the path driven (mm); "
+        "collisions.",
         "",
         "| start | forwards only | backwards allowed (7-1) |",
         "|---|---|---|",
     ]
-    for where in ("ahead-right", "ahead-left"):
-        cells = []
-        for mode in ("forward", "backward"):
-            r = replay[f"{where}-{mode}"]
-            cells.append(f"{r['reached_top']:.2f}; {_s(r['steps_to_top'])}; "
-                         f"{_s(r['final_error_mm'])}; {_s(r['path_mm'])}; {r['collisions']}")
-        lines.append(f"| {where} | {cells[0]} | {cells[1]} |")
+    for prefix, who in (("", ""), ("default-", ", uwl's default")):
+        for where in ("ahead-right", "ahead-left"):
+            if f"{prefix}{where}-forward" not in replay:
+                continue
+            cells = []
+            for mode in ("forward", "backward"):
+                r = replay[f"{prefix}{where}-{mode}"]
+                cells.append(f"{r['reached_top']:.2f}; {_s(r['steps_to_top'])}; "
+                             f"{_s(r['final_error_mm'])}; {_s(r['path_mm'])}; "
+                             f"{r['collisions']}")
+            lines.append(f"| {where}{who} | {cells[0]} | {cells[1]} |")
+    base, dflt = replay.get("ahead-right-forward"), replay.get("default-ahead-right-forward")
+    left = replay.get("default-ahead-left-forward")
+    if base and dflt and left:
+        lines += [
+            "",
+            f"Forwards only, uwl's default reaches the top from ahead on the right on "
+            f"{dflt['reached_top']:.2f} of the seeds and from ahead on the left on "
+            f"{left['reached_top']:.2f} (the base without hindsight: "
+            f"{base['reached_top']:.2f} and "
+            f"{replay['ahead-left-forward']['reached_top']:.2f}), and drives "
+            f"{dflt['path_mm']['median']:.0f} mm (median) from ahead on the right. Its "
+            "field asks for more than the base's around the person, and VI-11 drives at "
+            "the asked speed "
+            "whatever the heading while it turns a quarter of the heading error per "
+            "second, so the robot circles the goal. What was measured of the field, and "
+            "what the controller's alignment and the following law make of it, is in "
+            "`docs/choices.md`.",
+        ]
     lines += [
         "",
         f"![Fig. 7-5]({figures}/fig7-5-replay-forward.png)",
@@ -180,7 +209,7 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "",
         "The first three columns learn with uwl's default without hindsight "
         "(`LearnerConfig.without_hindsight()`, the base the robot's arms were chosen on; "
-        "the secant step measured worse on the robot, `docs/choices.md`). The last two "
+        "the secant step measured worse on the robot, `docs/choices.md`). The other three "
         "learn with it and `credit_move=\"realised\", target_limit=0.2, lookahead=5`: a "
         "move that gained, or was clicked for, is stored as the control "
         "that makes the move the robot made (`h(x, x' - x)`, the estimated move), not the "
@@ -188,8 +217,10 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "learner acts on where its field leads in 5 steps on the plant's model, within the "
         "same 100 mm, while the memory is given what the field asked for (`uwl.lookahead`). "
         "On the ideal plant the realised move is `y` itself, so there the target limit and "
-        "the plan differ from the default; the realised robot arm's ratios are to that "
-        "ideal arm.",
+        "the plan differ from the default; the realised robot arms' ratios are to that "
+        "ideal arm. The last column's emergency stop takes the person to brake "
+        f"({BRAKING_PERSON_DECEL / 1000:g} m/s², below); every other arm's takes them to "
+        "keep their velocity.",
         "",
         "### The learner",
         "",
@@ -232,9 +263,10 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "### The taught displacement in place of the learner",
         "",
         "What each robot makes of a perfect behaviour: `y = clip(p* - p̂, ±K)` from the "
-        "estimate, nothing learnt, on the same walks. The last column is the method these "
+        "estimate, nothing learnt, on the same walks. \"VI-11 (before)\" is the method these "
         "protocols used before: VI-11 with feed-forward, without the wall, the servo or a "
-        "walk under way.",
+        "walk under way. \"Braking person\" is the fast robot with the emergency stop that "
+        "takes the person to brake.",
         "",
         "| | " + " | ".join(TAUGHT_NAMES[a] for a in TAUGHT) + " |",
         "|---|" + "---|" * len(TAUGHT),
@@ -320,12 +352,33 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
             f"{rt['estimate_error_mm']['in_range_share']['median']:.0%} of the steps, public "
             f"zone {rt['late_zones']['public']:.0%}, top share "
             f"{rt['top_share']['median']:.2f}.")
+    fb, rb = follow.get("robot-fast-braking-taught"), follow.get("robot-fast-braking-realised")
+    if ft and fb and realised and rb:
+        lines.append(
+            f"- **A stop that takes the person to brake.** The emergency stop of every other "
+            f"arm takes the person to keep their velocity, so behind a walker it waits for "
+            f"the closing speed; one that takes them to brake at "
+            f"{BRAKING_PERSON_DECEL / 1000:g} m/s² along the line to the robot (a stop, or "
+            f"a corner turned at π/2 rad/s) brakes before they do "
+            f"(`EmergencyStop(person_decel=...)`). With the taught displacement: "
+            f"collisions {ft['collisions']} → {fb['collisions']}, top share "
+            f"{ft['top_share']['median']:.2f} → {fb['top_share']['median']:.2f}, intimate "
+            f"zone {ft['late_zones']['intimate']:.0%} → {fb['late_zones']['intimate']:.0%}; "
+            f"with the realised learner: collisions {realised['collisions']} → "
+            f"{rb['collisions']}, late top share "
+            f"{realised['late_walks_top_share']['median']:.3f} → "
+            f"{rb['late_walks_top_share']['median']:.3f}, intimate zone "
+            f"{realised['late_zones']['intimate']:.0%} → {rb['late_zones']['intimate']:.0%}. "
+            f"The smallest distance between the bodies stays "
+            f"{fb['min_distance_mm']['median']:.0f} mm and "
+            f"{rb['min_distance_mm']['median']:.0f} mm (medians over seeds): a walker who "
+            "turns into the robot comes on after it has stopped.")
     lines += [
         "",
         "Collisions count the times the bodies touch. The emergency stop can only stop the "
         "robot: a person who stops in front of a robot closing at walking pace, or walks "
         "into it, still meets it; the reacting person steps aside (the social force's "
-        "repulsion), the other does not.",
+        "repulsion), the other does not. What each collision was is in `docs/choices.md`.",
         "",
         f"![success per walk]({figures}/follow-success.png)",
         "",

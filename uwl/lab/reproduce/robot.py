@@ -201,15 +201,32 @@ def _replay(learner: Learner, backward: bool, seed: int, steps: int, start: tupl
     return plant, rewards
 
 
+PRE_LEARNERS = {"": LearnerConfig.without_hindsight(), "default-": LearnerConfig()}
+"""The learners ``ch7-pre-learnt`` teaches on the ideal plant and replays, by the prefix of
+their replays' names: uwl's default without hindsight (the base the robot's arms were
+chosen on; the figures are its replays) and uwl's default."""
+
+
 def pre_learnt_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
-    """One seed of ``ch7-pre-learnt``: learn on the ideal plant, replay on the robot."""
-    ideal = SocialPositioning("one-peak")
-    learner = Learner(ideal, seed=seed)
-    run_walks(learner, ideal, RewardTeacher(ideal.reward),
-              WalkProtocol(walks=budget.pre_walks, steps=budget.pre_steps), seed=seed)
-    goal = np.array(ideal.preference.peaks[0].center)
+    """One seed of ``ch7-pre-learnt``: learn on the ideal plant, replay on the robot, for
+    each learner of :data:`PRE_LEARNERS`."""
     folder = seed_dir(out, seed)
     folder.mkdir(parents=True, exist_ok=True)
+    metrics: dict[str, Any] = {}
+    for prefix, config in PRE_LEARNERS.items():
+        ideal = SocialPositioning("one-peak")
+        learner = Learner(ideal, config, seed=seed)
+        run_walks(learner, ideal, RewardTeacher(ideal.reward),
+                  WalkProtocol(walks=budget.pre_walks, steps=budget.pre_steps), seed=seed)
+        metrics.update(_replays(learner, prefix, seed, budget, folder,
+                                np.array(ideal.preference.peaks[0].center)))
+    write_json(folder / "results.json", metrics)
+    return metrics
+
+
+def _replays(learner: Learner, prefix: str, seed: int, budget: Budget, folder: Path,
+             goal: np.ndarray) -> dict[str, Any]:
+    """Replay ``learner`` from each start, forwards only and backwards allowed."""
     metrics: dict[str, Any] = {}
     for (where, start), backward in [(s, b) for s in PRE_LEARNT_STARTS_MM.items()
                                      for b in (False, True)]:
@@ -219,7 +236,7 @@ def pre_learnt_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
         m = measure(t.robot, t.p_true, goal)
         top = next((i + 1 for i, r in enumerate(rewards) if r >= 1.0), None)
         path = float(np.sum(np.linalg.norm(np.diff(np.array(t.robot)[:, :2], axis=0), axis=1)))
-        name = f"{where}-{'backward' if backward else 'forward'}"
+        name = f"{prefix}{where}-{'backward' if backward else 'forward'}"
         metrics[name] = {"steps_to_top": top, "final_error_mm": round(m.final_distance_error_mm, 1),
                          "mean_error_mm": round(m.distance_error_mm, 1),
                          "path_mm": round(path, 1), "min_distance_mm": round(m.min_distance_mm, 1),
@@ -227,7 +244,6 @@ def pre_learnt_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
         np.savez_compressed(folder / f"replay-{name}.npz", robot=np.array(t.robot),
                             person=np.array(t.person), p_true=np.array(t.p_true),
                             p_hat=np.array(t.p_hat))
-    write_json(folder / "results.json", metrics)
     return metrics
 
 
@@ -251,18 +267,21 @@ def run_pre_learnt(options: ReproduceOptions) -> dict[str, Any]:
     return summary
 
 
-REPLAYS = tuple(f"{s}-{mode}" for s in PRE_LEARNT_STARTS_MM for mode in ("forward", "backward"))
-"""The replays of ``ch7-pre-learnt``: each start, forwards only and backwards allowed."""
+REPLAYS = tuple(f"{p}{s}-{mode}" for p in PRE_LEARNERS for s in PRE_LEARNT_STARTS_MM
+                for mode in ("forward", "backward"))
+"""The replays of ``ch7-pre-learnt``: each learner and start, forwards only and backwards
+allowed."""
 
 
 # -- follow-walking ----------------------------------------------------------------------------
 LEARNER_ARMS = ("ideal", "robot-thesis-limits", "robot-fast", "ideal-realised",
-                "robot-fast-realised")
+                "robot-fast-realised", "robot-fast-braking-realised")
 """The arms that learn: the ideal plant; the robot at the thesis's limits and a fast one,
 both with the following law, the region's wall and the place-holding servo, driving
 backwards when allowed; and the ideal plant and the fast robot again with a learner that
 credits the realised move (:func:`arm_config`), the robot's ratios taken to that ideal
-arm. (The fast one forwards only and both behind a reacting person
+arm; the last with an emergency stop that takes the person to brake
+(:data:`BRAKING_PERSON_DECEL`). (The fast one forwards only and both behind a reacting person
 learnt as little as these on seeds 0 and 1; they run as taught arms, which cost a fifth.)"""
 REALISED_TARGET_LIMIT = 0.2
 """``target_limit`` of the ``-realised`` arm: targets of at most 100 mm per step (chosen on
@@ -271,14 +290,20 @@ REALISED_LOOKAHEAD = 5
 """``lookahead`` of the ``-realised`` arm: it acts on where its field leads in 5 steps, within
 the target limit (chosen on seeds 100-103 among 3, 5, 10 and 20; ``docs/choices.md``)."""
 TAUGHT_ARMS = ("robot-fast-taught", "robot-fast-forward-taught", "robot-fast-reacting-taught",
-               "robot-thesis-limits-reacting-taught", "robot-fast-vi11-taught")
+               "robot-thesis-limits-reacting-taught", "robot-fast-vi11-taught",
+               "robot-fast-braking-taught")
 """The arms whose displacement is the taught one, ``y = clip(p* - p̂, ±K)``, in place of the
 learner (nothing learnt): what each robot realises of a perfect behaviour. Their servo
 starts each step from the estimate (no ``hold_place``): the taught displacement is a whole
 correction each step, and holding the last step's place as well counts the lag twice (on
 seeds 0-7 it halved the fast robot's top share, 0.07 against VI-11's 0.13). The last drives
 with VI-11 and feed-forward, without the wall, the servo or a walk under way: the method
-these protocols used before the following law."""
+these protocols used before the following law. ``-braking-`` arms' emergency stop takes the
+person to brake at :data:`BRAKING_PERSON_DECEL` (the others': to keep their velocity)."""
+BRAKING_PERSON_DECEL = 2000.0
+"""``person_decel`` of the ``-braking-`` arms' emergency stop (mm/s²): what the walker's
+corners, π/2 rad/s at up to 1.3-1.4 m/s, take off their speed along the line to the robot,
+and more than their stops (1 m/s²). Set from the walker's model, not chosen on runs."""
 ARMS = LEARNER_ARMS + TAUGHT_ARMS
 """Every arm of ``follow-walking``."""
 IDEAL_ARMS = ("ideal", "ideal-realised")
@@ -402,7 +427,21 @@ def _person(plant: SocialPositioning, seed: int) -> Teacher:
     return SeesTheRobot(clicks, plant) if isinstance(plant, PioneerSocialPositioning) else clicks
 
 
-def _plant(arm: str, seed: int) -> SocialPositioning:
+def follow_plant(arm: str, seed: int) -> SocialPositioning:
+    """The plant an arm of ``follow-walking`` runs on.
+
+    Parameters
+    ----------
+    arm
+        One of :data:`ARMS`.
+    seed
+        Seeds the robot's people and noise.
+
+    Returns
+    -------
+    SocialPositioning
+        The ideal plant for :data:`IDEAL_ARMS`, else the robot the arm's name says.
+    """
     if arm in IDEAL_ARMS:
         return SocialPositioning(LEFT)
     name = arm.removesuffix("-taught").removesuffix("-realised")
@@ -411,6 +450,7 @@ def _plant(arm: str, seed: int) -> SocialPositioning:
     if "forward" in name:
         control = replace(control, backward=False)
     react = name.endswith("reacting")
+    person_decel = BRAKING_PERSON_DECEL if "braking" in name else 0.0
     if name == "robot-fast-vi11":  # the method before the following law
         return PioneerSocialPositioning(LEFT, person=walking, seed=seed, robot=robot,
                                         controller=FAST_CONTROL, trace=True,
@@ -418,7 +458,8 @@ def _plant(arm: str, seed: int) -> SocialPositioning:
     return PioneerSocialPositioning(LEFT, person=reacting_on if react else walking_on,
                                     seed=seed, robot=robot, controller=control, trace=True,
                                     walls=True, odometry=ODOMETRY, servo_gain=SERVO_GAIN,
-                                    hold_place=not arm.endswith("-taught"))
+                                    hold_place=not arm.endswith("-taught"),
+                                    person_decel=person_decel)
 
 
 def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
@@ -426,7 +467,7 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
     """One arm of one seed of ``follow-walking``: per-walk success, regret and measures.
 
     ``config`` replaces the arm's learner configuration (:func:`arm_config`)."""
-    plant = _plant(arm, seed)
+    plant = follow_plant(arm, seed)
     learner: Controller = (TaughtDisplacement(plant) if arm.endswith("-taught")
                            else Learner(plant, config or arm_config(arm), seed=seed))
     teacher = _person(plant, seed)
