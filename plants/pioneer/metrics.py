@@ -9,7 +9,9 @@ As the social-navigation benchmarks define them (HuNavSim, SEAN, Follow-Bench), 
   ``|p_true|`` less the robot's and the person's radii: intimate ``< 0.45 m``, personal
   ``0.45-1.2 m``, social ``1.2-3.6 m``, public beyond; the share of ticks in each;
 - the smallest distance between the bodies, and collisions: the times the bodies come
-  into contact (a tick at distance ``<= 0`` after one apart);
+  into contact (a tick at distance ``<= 0`` after one apart), each with the speed at which
+  the bodies closed over the tick before it (the fall of ``|p_true|`` per second, the
+  same in any frame): how hard they met;
 - time not moving: the share of ticks the robot moves slower than ``still_mm_s = 10`` mm/s;
 - path irregularity: the robot's total turning per metre travelled (rad/m), the
   benchmarks' "path irregularity" normalised by length (our reading of it);
@@ -49,6 +51,9 @@ class RunMetrics:
     """The smallest distance between the bodies (mm)."""
     collisions: int
     """The times the bodies came into contact."""
+    contact_speeds_mm_s: tuple[float, ...]
+    """Per contact after the first tick, the speed at which the bodies closed over the
+    tick before it (mm/s)."""
     still_share: float
     """The share of ticks the robot did not move."""
     path_irregularity_rad_m: float
@@ -109,7 +114,10 @@ def measure(robot: ArrayLike, p_true: ArrayLike, goal: ArrayLike, tick_s: float 
     zones = {name: float(np.mean((gap >= lo) & (gap < hi))) for name, lo, hi in ZONES_MM}
     zones["intimate"] += float(np.mean(gap < 0))  # contact counts as intimate
     touching = gap <= 0
-    collisions = int(touching[0]) + int(np.sum(touching[1:] & ~touching[:-1]))
+    onsets = np.flatnonzero(touching[1:] & ~touching[:-1]) + 1
+    collisions = int(touching[0]) + len(onsets)
+    dist = np.linalg.norm(p, axis=1)
+    contact = tuple(float(v) for v in (dist[onsets - 1] - dist[onsets]) / tick_s)
     xy = poses[:, :2]
     steps = np.linalg.norm(np.diff(xy, axis=0), axis=1)
     still = float(np.mean(steps / tick_s < still_mm_s)) if len(steps) else 1.0
@@ -119,4 +127,5 @@ def measure(robot: ArrayLike, p_true: ArrayLike, goal: ArrayLike, tick_s: float 
     jerk = (np.linalg.norm(np.diff(xy, n=3, axis=0), axis=1) / tick_s ** 3
             if len(xy) >= 4 else np.zeros(1))
     return RunMetrics(float(np.mean(err)), float(err[-1]), float(np.mean(bearing)), zones,
-                      float(np.min(gap)), collisions, still, irregularity, float(np.mean(jerk)))
+                      float(np.min(gap)), collisions, contact, still, irregularity,
+                      float(np.mean(jerk)))

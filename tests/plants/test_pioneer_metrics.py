@@ -31,6 +31,8 @@ def test_a_straight_drive_and_a_touch() -> None:
     p = np.array([[float(v), 0.0] for v in d])
     m = measure(poses, p, [800.0, 0.0])
     assert m.collisions == 2 and m.min_distance_mm == pytest.approx(-150.0)
+    # |p| fell 500 -> 400 and 500 -> 300 mm over the ticks before the contacts
+    assert m.contact_speeds_mm_s == pytest.approx((1000.0, 2000.0))
     assert m.still_share == 0.0 and m.jerk_mm_s3 == pytest.approx(0.0)
     assert m.path_irregularity_rad_m == 0.0
     assert m.final_distance_error_mm == pytest.approx(100.0)

@@ -58,6 +58,18 @@ def _ratio(a: dict[str, Any], key: str) -> str:
         "-" if value is None else f"{value:.2f}")
 
 
+def _contact_speeds(fb: dict[str, Any], ft: dict[str, Any], rb: dict[str, Any],
+                    realised: dict[str, Any]) -> str:
+    """The braking arms' median closing speeds at contact beside the others', as a
+    sentence; empty where an arm met no one."""
+    speeds = [a.get("contact_speed_mm_s", {}).get("median") for a in (fb, ft, rb, realised)]
+    if any(v is None for v in speeds):
+        return ""
+    return (f"The bodies meet at a median closing speed of {speeds[0]:.0f} mm/s against "
+            f"{speeds[1]:.0f} (the taught displacement), and {speeds[2]:.0f} against "
+            f"{speeds[3]:.0f} (the learner). ")
+
+
 def _robot(f: Callable[[dict[str, Any]], str]) -> Callable[[dict[str, Any]], str]:
     return lambda a: f(a) if "collisions" in a else "-"
 
@@ -68,6 +80,8 @@ ROBOT_ROWS: list[Row] = [
     ("late walks' bearing error (rad)", _robot(lambda a: _s(a["late_bearing_error_rad"], "", 2))),
     ("smallest distance between bodies (mm)", _robot(lambda a: _s(a["min_distance_mm"]))),
     ("collisions, all seeds", _robot(lambda a: str(a["collisions"]))),
+    ("closing speed at contact (mm/s), contacts after a walk's first tick",
+     _robot(lambda a: _s(a.get("contact_speed_mm_s")) if a["collisions"] else "-")),
     ("share of time not moving, late walks", _robot(lambda a: _s(a["still_share"], "", 2))),
     ("path irregularity (rad/m), late walks",
      _robot(lambda a: _s(a["path_irregularity_rad_m"], "", 2))),
@@ -369,6 +383,7 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
             f"{realised['late_walks_top_share']['median']:.3f} → "
             f"{rb['late_walks_top_share']['median']:.3f}, intimate zone "
             f"{realised['late_zones']['intimate']:.0%} → {rb['late_zones']['intimate']:.0%}. "
+            f"{_contact_speeds(fb, ft, rb, realised)}"
             f"The smallest distance between the bodies stays "
             f"{fb['min_distance_mm']['median']:.0f} mm and "
             f"{rb['min_distance_mm']['median']:.0f} mm (medians over seeds): a walker who "

@@ -510,7 +510,9 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
                         "bearing_error_rad": round(m.bearing_error_rad, 4),
                         "zones": {k: round(v, 4) for k, v in m.zones.items()},
                         "min_distance_mm": round(m.min_distance_mm, 1),
-                        "collisions": m.collisions, "still_share": round(m.still_share, 4),
+                        "collisions": m.collisions,
+                        "contact_speeds_mm_s": [round(v, 1) for v in m.contact_speeds_mm_s],
+                        "still_share": round(m.still_share, 4),
                         "path_irregularity_rad_m": round(m.path_irregularity_rad_m, 4),
                         "jerk_mm_s3": round(m.jerk_mm_s3, 1)})
             if i in (1, budget.switch):
@@ -530,7 +532,7 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
             if est_error else None}
 
 
-FOLLOW_FORMAT = 2
+FOLLOW_FORMAT = 3
 """Bumped when an arm's computation changes, so that its stored results are redone."""
 
 
@@ -599,6 +601,8 @@ def run_follow(options: ReproduceOptions) -> dict[str, Any]:
             a["late_bearing_error_rad"] = spread([w["bearing_error_rad"] for w in late])
             a["min_distance_mm"] = spread([min(w["min_distance_mm"] for w in r) for r in rows])
             a["collisions"] = int(sum(w["collisions"] for r in rows for w in r))
+            a["contact_speed_mm_s"] = spread([v for r in rows for w in r
+                                              for v in w["contact_speeds_mm_s"]])
             a["still_share"] = spread([w["still_share"] for w in late])
             a["path_irregularity_rad_m"] = spread([w["path_irregularity_rad_m"] for w in late])
             a["jerk_mm_s3"] = spread([w["jerk_mm_s3"] for w in late])
