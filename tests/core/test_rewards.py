@@ -82,7 +82,8 @@ def test_one_step_greedy_on_the_lyapunov_reward_stabilises(a: list[float], b: li
     A = np.array(a).reshape(2, 2)
     B = np.array(b).reshape(2, 1)
     ctrb = np.hstack([B, A @ B])
-    if abs(np.linalg.det(ctrb)) < 1e-2:
+    # the 2 x 2 determinant written out: LU's det warns on an exactly singular draw
+    if abs(ctrb[0, 0] * ctrb[1, 1] - ctrb[0, 1] * ctrb[1, 0]) < 1e-2:
         return  # not controllable enough to pose the question
     r = lyapunov_reward((A, B), np.eye(2), [[1.0]], 1.0)
     gain = np.linalg.solve(B.T @ r.P @ B, B.T @ r.P @ A)
