@@ -296,7 +296,7 @@ TAUGHT_ARMS = ("robot-fast-taught", "robot-fast-forward-taught", "robot-fast-rea
 learner (nothing learnt): what each robot realises of a perfect behaviour. Their servo
 starts each step from the estimate (no ``hold_place``): the taught displacement is a whole
 correction each step, and holding the last step's place as well counts the lag twice (on
-seeds 0-7 it halved the fast robot's top share, 0.07 against VI-11's 0.13). The last drives
+seeds 0-7 it halved the fast robot's top share, 0.07 against VI-11's 0.13). ``-vi11-`` drives
 with VI-11 and feed-forward, without the wall, the servo or a walk under way: the method
 these protocols used before the following law. ``-braking-`` arms' emergency stop takes the
 person to brake at :data:`BRAKING_PERSON_DECEL` (the others': to keep their velocity)."""
