@@ -4,6 +4,8 @@ A controller that learns online, from nothing, from a reward signal or a person'
 feedback, and is usable from its first step (Wang, PhD thesis; Ch. 8 generalisation).
 """
 
+from uwl.anchor import GoalAnchor
+from uwl.belief import GoalBelief
 from uwl.config import LearnerConfig
 from uwl.controller import Controller, ControllerCheck, check_controller
 from uwl.errors import UwlInputError
@@ -38,7 +40,8 @@ from uwl.walk import (
 __version__ = "0.1.0"
 
 __all__ = [
-    "ClickTeacher", "Controller", "ControllerCheck", "Delayed", "GoalReward", "Judge", "Late",
+    "ClickTeacher", "Controller", "ControllerCheck", "Delayed", "GoalAnchor", "GoalBelief",
+    "GoalReward", "Judge", "Late",
     "Learner", "LearnerConfig", "LyapunovReward", "Noisy", "Person", "Plant", "PlantCheck",
     "ReactionDelay", "Record", "RewardTeacher", "Sparse", "Step", "StepMeasurement", "Teacher",
     "TrainingMemory", "Update", "UwlInputError", "WalkProtocol", "WalkResult", "__version__",

@@ -56,7 +56,25 @@ def plan(x: FloatArray, y: FloatArray, field: Field, plant: Plant, steps: int,
         z = np.clip(z + as_vector("g(y, x)", plant.g(control, z), plant.n), low, high)
         if k + 1 < steps:
             control = field(z)
-    made = as_vector("h(x, dx)", plant.h(x, z - x), plant.m)
-    # shortened along its direction, not per axis: a clipped axis would turn the plan
-    over = float(np.max(np.abs(made) / limit))
-    return made / over if over > 1.0 else made
+    return shortened(as_vector("h(x, dx)", plant.h(x, z - x), plant.m), limit)
+
+
+def shortened(control: FloatArray, limit: FloatArray) -> FloatArray:
+    """``control`` shortened along its direction until its largest axis is within ``limit``.
+
+    Parameters
+    ----------
+    control
+        A control (m,).
+    limit
+        The largest control per axis (m,), each above 0.
+
+    Returns
+    -------
+    FloatArray
+        ``control`` itself where every axis is within its limit, else ``control / over``
+        with ``over`` the largest ``|control_i| / limit_i``.
+    """
+    # along its direction, not per axis: a clipped axis would turn the move
+    over = float(np.max(np.abs(control) / limit))
+    return control / over if over > 1.0 else control

@@ -78,6 +78,13 @@ def test_clicks_teach_and_lateness_harms(tmp_path: Path) -> None:
     late = [r for seed in range(3) for r in ends["late by 2", seed]]
     assert sum(late) < 0.95 * len(late)  # a late person teaches worse than a prompt one
     assert images == 1
+    rare = {(name, int(seed)): [float(r) for r in row.split()] for name, seed, row in
+            re.findall(r"^5% and 10% wrong, (learner|anchored) +seed (\d): ([\d. ]+)", text,
+                       re.M)}
+    assert len(rare) == 6
+    # anchored to a belief of the set point, the last episodes end nearer it
+    assert (sum(rare["anchored", s][-1] for s in range(3))
+            > sum(rare["learner", s][-1] for s in range(3)))
 
 
 def test_lqr_is_the_reference_on_the_model_plants(tmp_path: Path) -> None:

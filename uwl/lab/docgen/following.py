@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from uwl.checkpoint import atomic_write_bytes
-from uwl.lab.reproduce.robot import BRAKING_PERSON_DECEL
+from uwl.lab.reproduce.robot import ANCHOR_RADIUS, BRAKING_PERSON_DECEL
 
 FIGURES = {"ch7-moves": ("fig7-4-moves.png",),
            "ch7-pre-learnt": ("fig7-5-replay-forward.png", "fig7-6-replay-backward.png"),
@@ -40,7 +40,9 @@ def _s(d: dict[str, Any] | None, unit: str = "", digits: int = 0) -> str:
 LEARNER_NAMES = {"ideal": "ideal plant", "robot-thesis-limits": "robot, thesis's limits",
                  "robot-fast": "robot, fast", "ideal-realised": "ideal plant, realised move",
                  "robot-fast-realised": "robot, fast, realised move",
-                 "robot-fast-braking-realised": "robot, fast, realised move, braking person"}
+                 "robot-fast-braking-realised": "robot, fast, realised move, braking person",
+                 "ideal-anchored": "ideal plant, anchored",
+                 "robot-fast-anchored": "robot, fast, anchored"}
 TAUGHT_NAMES = {"robot-fast-taught": "fast", "robot-fast-forward-taught": "fast, forwards only",
                 "robot-fast-reacting-taught": "fast, reacting person",
                 "robot-thesis-limits-reacting-taught": "thesis's limits, reacting person",
@@ -50,6 +52,49 @@ ALL_NAMES = {**LEARNER_NAMES, **{k: f"taught: {v}" for k, v in TAUGHT_NAMES.item
 LEARNERS = tuple(LEARNER_NAMES)
 TAUGHT = tuple(TAUGHT_NAMES)
 Row = tuple[str, Callable[[dict[str, Any]], str]]
+
+
+def _per_seed_gain(follow: dict[str, Any]) -> str:
+    """How many seeds the anchored robot arm's late top share beat the unanchored one's."""
+    gain = follow.get("robot-fast-anchored", {}).get("late_walks_top_share_above_unanchored")
+    if not gain:
+        return ""
+    return f"Its late top share is the higher on {gain['seeds']} of the {gain['of']} seeds. "
+
+
+def _anchored(follow: dict[str, Any]) -> list[str]:
+    """The bullet on the anchored arms, beside the unanchored learner and the taught arm."""
+    anchored, ideal_anchored = follow.get("robot-fast-anchored"), follow.get("ideal-anchored")
+    realised, ft = follow.get("robot-fast-realised"), follow.get("robot-fast-taught")
+    if not (anchored and ideal_anchored and realised and ft):
+        return []
+    return [
+        f"- **Anchored to a belief of the place.** The same learner, anchored, holds the "
+        f"top step for {_s(anchored['late_walks_top_share'], '', 3)} of the late "
+        f"walks' last steps (unanchored "
+        f"{_s(realised['late_walks_top_share'], '', 3)}; the taught displacement "
+        f"{ft['top_share']['median']:.2f}), {_s(anchored['top_share'], '', 3)} over all "
+        f"walks (unanchored {realised['top_share']['median']:.3f}); its first walk is "
+        f"{anchored['first_walk_distance_error_mm']['median']:.0f} mm from the taught "
+        f"place (unanchored {realised['first_walk_distance_error_mm']['median']:.0f} "
+        "mm) and the late walks are "
+        f"{anchored['late_distance_error_mm']['median']:.0f} mm (unanchored "
+        f"{realised['late_distance_error_mm']['median']:.0f} mm); collisions "
+        f"{anchored['collisions']} (unanchored "
+        f"{realised['collisions']}), intimate zone "
+        f"{anchored['late_zones']['intimate']:.0%} of the late walks' time "
+        f"({realised['late_zones']['intimate']:.0%}). {_per_seed_gain(follow)}"
+        f"Its strict success is still "
+        f"{anchored['success_rate']['median']:.2f}. On the ideal plant the anchor "
+        f"raises the top share over all walks to "
+        f"{ideal_anchored['top_share']['median']:.2f} (from "
+        f"{follow['ideal-realised']['top_share']['median']:.2f}) and lowers success to "
+        f"{ideal_anchored['success_rate']['median']:.2f} (from "
+        f"{follow['ideal-realised']['success_rate']['median']:.2f}), with regret "
+        f"{ideal_anchored['regret']['median']:.0f} against "
+        f"{follow['ideal-realised']['regret']['median']:.0f}: it finds the place "
+        "sooner, but a belief off the top step by more than the radius pulls a state "
+        "that was holding it. What else was tried is in `docs/choices.md`."]
 
 
 def _ratio(a: dict[str, Any], key: str) -> str:
@@ -223,7 +268,7 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "",
         "The first three columns learn with uwl's default without hindsight "
         "(`LearnerConfig.without_hindsight()`, the base the robot's arms were chosen on; "
-        "the secant step measured worse on the robot, `docs/choices.md`). The other three "
+        "the secant step measured worse on the robot, `docs/choices.md`). The next three "
         "learn with it and `credit_move=\"realised\", target_limit=0.2, lookahead=5`: a "
         "move that gained, or was clicked for, is stored as the control "
         "that makes the move the robot made (`h(x, x' - x)`, the estimated move), not the "
@@ -232,9 +277,16 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "same 100 mm, while the memory is given what the field asked for (`uwl.lookahead`). "
         "On the ideal plant the realised move is `y` itself, so there the target limit and "
         "the plan differ from the default; the realised robot arms' ratios are to that "
-        "ideal arm. The last column's emergency stop takes the person to brake "
+        "ideal arm. The sixth column's emergency stop takes the person to brake "
         f"({BRAKING_PERSON_DECEL / 1000:g} m/s², below); every other arm's takes them to "
-        "keep their velocity.",
+        "keep their velocity. The last two anchor that learner to a belief of the wanted "
+        "place (`uwl.anchor.GoalAnchor`): from the same clicks, a posterior over the place "
+        "on a 50 mm grid (`uwl.belief.GoalBelief`: each judged move a soft half-plane, "
+        "10% of clicks taken as wrong, the last 40 clicks' evidence weighing most); "
+        f"farther than {ANCHOR_RADIUS:g} memory cells (150 mm) from its mean, the robot is "
+        "asked for the way straight there within the same 100 mm, nearer it the "
+        "learner's own control. The anchored robot arm's ratios are to the anchored ideal "
+        "arm.",
         "",
         "### The learner",
         "",
@@ -336,6 +388,7 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
             "clicks approved, but the moves the robot makes behind a walker are the "
             "servo's and the person's corners' more than the learner's, and the estimate's "
             "error is as large as a step's move: see `docs/choices.md`.")
+    lines += _anchored(follow)
     if ft and ff:
         lines.append(
             f"- **Backward driving.** With the taught displacement: top share "

@@ -62,6 +62,7 @@ from plants.pioneer.simulation import World
 from plants.pioneer.teacher import SeesTheRobot
 from plants.preference import Peak, Preference
 from plants.social import SocialPositioning
+from uwl.anchor import GoalAnchor
 from uwl.checks import FloatArray
 from uwl.config import LearnerConfig
 from uwl.controller import Controller
@@ -275,13 +276,16 @@ allowed."""
 
 # -- follow-walking ----------------------------------------------------------------------------
 LEARNER_ARMS = ("ideal", "robot-thesis-limits", "robot-fast", "ideal-realised",
-                "robot-fast-realised", "robot-fast-braking-realised")
+                "robot-fast-realised", "robot-fast-braking-realised", "ideal-anchored",
+                "robot-fast-anchored")
 """The arms that learn: the ideal plant; the robot at the thesis's limits and a fast one,
 both with the following law, the region's wall and the place-holding servo, driving
 backwards when allowed; and the ideal plant and the fast robot again with a learner that
 credits the realised move (:func:`arm_config`), the robot's ratios taken to that ideal
 arm; the last with an emergency stop that takes the person to brake
-(:data:`BRAKING_PERSON_DECEL`). (The fast one forwards only and both behind a reacting person
+(:data:`BRAKING_PERSON_DECEL`); and the ideal plant and the fast robot with that learner
+anchored to a belief of the wanted place (:class:`uwl.anchor.GoalAnchor`, radius
+:data:`ANCHOR_RADIUS`). (The fast one forwards only and both behind a reacting person
 learnt as little as these on seeds 0 and 1; they run as taught arms, which cost a fifth.)"""
 REALISED_TARGET_LIMIT = 0.2
 """``target_limit`` of the ``-realised`` arm: targets of at most 100 mm per step (chosen on
@@ -289,6 +293,9 @@ seeds 100-104 among 1, 0.5, 0.3, 0.2 and 0.1; ``docs/choices.md``)."""
 REALISED_LOOKAHEAD = 5
 """``lookahead`` of the ``-realised`` arm: it acts on where its field leads in 5 steps, within
 the target limit (chosen on seeds 100-103 among 3, 5, 10 and 20; ``docs/choices.md``)."""
+ANCHOR_RADIUS = 3.0
+"""The ``-anchored`` arms' radius in memory cells (150 mm): nearer the believed place the
+learner's own control (chosen on seeds 100-103 among 0, 1.5, 3 and 6; ``docs/choices.md``)."""
 TAUGHT_ARMS = ("robot-fast-taught", "robot-fast-forward-taught", "robot-fast-reacting-taught",
                "robot-thesis-limits-reacting-taught", "robot-fast-vi11-taught",
                "robot-fast-braking-taught")
@@ -306,7 +313,7 @@ corners, π/2 rad/s at up to 1.3-1.4 m/s, take off their speed along the line to
 and more than their stops (1 m/s²). Set from the walker's model, not chosen on runs."""
 ARMS = LEARNER_ARMS + TAUGHT_ARMS
 """Every arm of ``follow-walking``."""
-IDEAL_ARMS = ("ideal", "ideal-realised")
+IDEAL_ARMS = ("ideal", "ideal-realised", "ideal-anchored")
 """The arms on the ideal plant."""
 ROBOT_ARMS = tuple(a for a in ARMS if a not in IDEAL_ARMS)
 
@@ -414,9 +421,10 @@ def arm_config(arm: str) -> LearnerConfig:
         the robot's arms were chosen on; the secant step measured worse on the robot); for
         an arm ending ``-realised``, the realised move credited
         (``credit_move="realised"``), targets within :data:`REALISED_TARGET_LIMIT` K and a
-        plan of :data:`REALISED_LOOKAHEAD` steps.
+        plan of :data:`REALISED_LOOKAHEAD` steps; an ``-anchored`` arm's learner is the
+        ``-realised`` one (:func:`follow_arm` anchors it).
     """
-    if arm.endswith("-realised"):
+    if arm.endswith(("-realised", "-anchored")):
         return replace(LearnerConfig.without_hindsight(), credit_move="realised",
                        target_limit=REALISED_TARGET_LIMIT, lookahead=REALISED_LOOKAHEAD)
     return LearnerConfig.without_hindsight()
@@ -444,7 +452,7 @@ def follow_plant(arm: str, seed: int) -> SocialPositioning:
     """
     if arm in IDEAL_ARMS:
         return SocialPositioning(LEFT)
-    name = arm.removesuffix("-taught").removesuffix("-realised")
+    name = arm.removesuffix("-taught").removesuffix("-realised").removesuffix("-anchored")
     robot = FAST_ROBOT if "fast" in name else RobotParams()
     control = FAST_TRACKING if "fast" in name else THESIS_TRACKING
     if "forward" in name:
@@ -466,10 +474,17 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
                config: LearnerConfig | None = None) -> dict[str, Any]:
     """One arm of one seed of ``follow-walking``: per-walk success, regret and measures.
 
-    ``config`` replaces the arm's learner configuration (:func:`arm_config`)."""
+    ``config`` replaces the arm's learner configuration (:func:`arm_config`); an
+    ``-anchored`` arm's learner is anchored to a belief of the wanted place
+    (:class:`uwl.anchor.GoalAnchor`)."""
     plant = follow_plant(arm, seed)
-    learner: Controller = (TaughtDisplacement(plant) if arm.endswith("-taught")
-                           else Learner(plant, config or arm_config(arm), seed=seed))
+    learner: Controller
+    if arm.endswith("-taught"):
+        learner = TaughtDisplacement(plant)
+    else:
+        learner = Learner(plant, config or arm_config(arm), seed=seed)
+        if arm.endswith("-anchored"):
+            learner = GoalAnchor(learner, radius=ANCHOR_RADIUS)
     teacher = _person(plant, seed)
     starts = draw_starts(plant, budget.walks, budget.slope_starts, seed)
     walks: list[dict[str, Any]] = []
@@ -611,11 +626,22 @@ def run_follow(options: ReproduceOptions) -> dict[str, Any]:
                                       for k in ("median", "p95", "in_range_share",
                                                 "in_range_median", "in_range_p95")}
         summary[arm] = a
+    for arm in ARMS:  # an anchored arm against the same plant's unanchored learner, per seed
+        base = arm.removesuffix("-anchored") + "-realised"
+        if arm.endswith("-anchored") and base in ARMS:
+            mine, theirs = ([float(np.mean([w["late_top_share"] for w in s[a]["walks"]
+                                            if budget.switch - half < w["walk"] <= budget.switch
+                                            or w["walk"] > budget.walks - half]))
+                             for s in per_seed] for a in (arm, base))
+            summary[arm]["late_walks_top_share_above_unanchored"] = {
+                "seeds": int(sum(m > t for m, t in zip(mine, theirs, strict=True))),
+                "of": len(mine)}
     for arm in ARMS:
         if arm in IDEAL_ARMS:
             continue
         # the same learner on the ideal plant: a -realised arm's is ideal-realised
-        ideal = summary["ideal-realised" if arm.endswith("-realised") else "ideal"]
+        ideal = summary[next((f"ideal{t}" for t in ("-realised", "-anchored")
+                              if arm.endswith(t)), "ideal")]
         for key in ("success_rate", "regret", "top_share", "late_walks_top_share"):
             mine, base = summary[arm][key]["median"], ideal[key]["median"]
             summary[arm][f"{key}_ratio_to_ideal"] = (round(mine / base, 4) if base else None)

@@ -1,0 +1,116 @@
+"""Tests for the learner anchored to a belief of the goal (``uwl.anchor``).
+
+Worked by hand on the mover (``g(y, x) = y``, ``h(x, dx) = dx``, K = 500, cells 50 wide)
+with a belief held at the goal (1000, 500): the anchor's control from the origin is the
+way there, (1000, 500), shortened along its direction to the default step limit of 0.8 K
+(400 per axis): (400, 200).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from tests.core.movers import Mover
+from uwl import Learner, LearnerConfig, UwlInputError, run_walk
+from uwl.anchor import GoalAnchor
+from uwl.belief import GoalBelief
+from uwl.people import Judge, Person, distance_to, goal_progress
+
+
+class Held(GoalBelief):
+    """A belief that has heard and holds its goal where the test puts it."""
+
+    def __init__(self, goal: tuple[float, float]) -> None:
+        super().__init__([-1500.0, -1500.0], [1500.0, 1500.0], cells=3)
+        self.held = np.array(goal)
+        self.heard = 1
+
+    def goal(self) -> np.ndarray:
+        return self.held
+
+
+def anchored(goal: tuple[float, float] = (1000.0, 500.0), **kwargs: float) -> GoalAnchor:
+    return GoalAnchor(Learner(Mover(), seed=0), belief=Held(goal), **kwargs)
+
+
+def test_far_from_the_goal_it_goes_straight_for_it_within_the_step_limit() -> None:
+    a = anchored()
+    assert a.act([0.0, 0.0]) == pytest.approx([400.0, 200.0])
+    assert a.anchored
+
+
+def test_a_step_share_sets_the_limit() -> None:
+    # within 0.2 K = 100 per axis: (100, 50)
+    assert anchored(step=0.2).act([0.0, 0.0]) == pytest.approx([100.0, 50.0])
+
+
+def test_near_the_goal_the_learner_acts() -> None:
+    # 100 from the goal is 2 cells of 50, within the radius of 3
+    a = anchored()
+    own = Learner(Mover(), seed=0)
+    x = [900.0, 500.0]
+    assert np.array_equal(a.act(x, explore=False), own.act(x, explore=False))
+    assert not a.anchored
+
+
+def test_before_any_evidence_the_learner_acts() -> None:
+    a = GoalAnchor(Learner(Mover(), seed=0))
+    own = Learner(Mover(), seed=0)
+    for x in ([0.0, 0.0], [1200.0, -800.0]):
+        assert np.array_equal(a.act(x, explore=False), own.act(x, explore=False))
+
+
+def test_observe_teaches_the_learner_and_the_belief() -> None:
+    a = GoalAnchor(Learner(Mover(), seed=0))
+    a.observe([0.0, 0.0], [100.0, 0.0], [100.0, 0.0], 1.0)
+    assert a.belief.heard == 1
+    assert a.learner.step == 1
+    assert len(a.learner.memory) == 1
+
+
+def test_a_bad_step_changes_neither() -> None:
+    a = GoalAnchor(Learner(Mover(), seed=0))
+    with pytest.raises(UwlInputError, match="x_next"):
+        a.observe([0.0, 0.0], [100.0, 0.0], [math.nan, 0.0], 1.0)
+    with pytest.raises(UwlInputError, match="dR"):
+        a.observe([0.0, 0.0], [100.0, 0.0], [100.0, 0.0], 2.0)
+    assert a.belief.heard == 0
+    assert a.learner.step == 0
+    with pytest.raises(UwlInputError, match="state x"):
+        a.act([5000.0, 0.0])
+
+
+def test_it_needs_h_and_a_control_per_axis() -> None:
+    with pytest.raises(UwlInputError, match="has_inverse False"):
+        GoalAnchor(Learner(Mover(inverse=False), seed=0))
+
+
+@pytest.mark.parametrize(("kwargs", "named"), [({"radius": -1.0}, "radius"),
+                                               ({"step": 0.0}, "step"),
+                                               ({"step": 1.5}, "step")])
+def test_bad_settings_are_named(kwargs: dict[str, float], named: str) -> None:
+    with pytest.raises(UwlInputError, match=named):
+        GoalAnchor(Learner(Mover(), seed=0), **kwargs)
+
+
+def test_a_belief_of_another_size_is_refused() -> None:
+    with pytest.raises(UwlInputError, match="axes"):
+        GoalAnchor(Learner(Mover(), seed=0), belief=GoalBelief([-1.0], [1.0]))
+
+
+def test_from_clicks_alone_it_finds_the_place_and_holds_near_it() -> None:
+    # a person who clicks on 30% of the moves, 10% of them wrongly, wanting (-700, 700)
+    goal = (-700.0, 700.0)
+    plant = Mover()
+    person = Person(Judge(goal_progress(distance_to(goal)), threshold=25.0, equal_within=None),
+                    comment_rate=0.3, wrong=0.1, seed=0)
+    a = GoalAnchor(Learner(plant, LearnerConfig(binary_feedback=True), seed=0))
+    ends = []
+    for walk in range(6):
+        result = run_walk(a, plant, person, np.array([1000.0, -1000.0]), 60, index=walk + 1)
+        ends.append(float(np.linalg.norm(np.asarray(result.end) - np.array(goal))))
+    assert np.linalg.norm(a.belief.goal() - np.array(goal)) < 250.0
+    assert ends[-1] < 300.0

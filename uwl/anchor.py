@@ -1,0 +1,142 @@
+"""A learner that, far from where it believes the goal is, goes straight for it.
+
+The networks learn a field from the moves a learner made and what was said of them. Near
+where it was taught that field is good, but far from there it is what the networks
+extrapolate from a few judged moves: on a plant whose own loop makes most of the moves (a
+robot behind a walker), it points the right way but too weakly and loosely to bring the
+state back. :class:`GoalAnchor` keeps a :class:`~uwl.belief.GoalBelief` of where the
+teacher wants the state, from the same feedback the learner is given. Farther than
+``radius`` memory cells from the belief's goal it applies the control that goes straight
+there, ``h(x, goal - x)`` (the inverse of 8-5) shortened to within the learner's step
+limit; nearer, the learner's own control. The learner is given every step as it was
+made, so it learns from the anchored moves as from its own. Not in the thesis.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from uwl.belief import GoalBelief
+from uwl.checks import FloatArray, StateCheck, as_number, as_vector
+from uwl.errors import UwlInputError
+from uwl.learner import Learner
+from uwl.lookahead import shortened
+from uwl.measurements import StepMeasurement
+
+
+class GoalAnchor:
+    """A controller: a :class:`~uwl.learner.Learner` anchored to a belief of the goal.
+
+    Parameters
+    ----------
+    learner
+        The learner; its plant must have ``h`` and a control for every state axis (the
+        anchor moves the state straight towards a goal state).
+    radius
+        How near the belief's goal, in the learner's memory cells, its own control is
+        applied (at least 0).
+    step
+        The anchor's largest control as a share of the limits K, in (0, 1]; by default
+        the learner's ``target_limit``.
+    belief
+        The belief to keep; by default a :class:`~uwl.belief.GoalBelief` over the plant's
+        box with its default settings.
+
+    Raises
+    ------
+    UwlInputError
+        If the plant has no ``h`` or fewer controls than state axes, or on a bad value.
+    """
+
+    def __init__(self, learner: Learner, radius: float = 3.0, step: float | None = None,
+                 belief: GoalBelief | None = None):
+        plant = learner.plant
+        if not plant.has_inverse or plant.m < plant.n:
+            raise UwlInputError(f"a goal anchor moves the state straight to a goal: the plant "
+                                f"needs h and a control per state axis (has_inverse "
+                                f"{plant.has_inverse}, m = {plant.m}, n = {plant.n})")
+        self.learner = learner
+        self.plant = plant
+        self.radius = as_number("radius", radius, 0.0)
+        share = learner.config.target_limit if step is None else as_number(
+            "step", step, 0.0, 1.0, low_open=True)
+        self.limit = share * np.asarray(plant.control_limit, dtype=np.float64)
+        """The anchor's largest control per axis."""
+        self.belief = belief if belief is not None else GoalBelief(plant.state_low,
+                                                                   plant.state_high)
+        """Where the teacher is believed to want the state."""
+        if self.belief.low.size != plant.n:
+            raise UwlInputError(f"the belief has {self.belief.low.size} axes, the plant "
+                                f"{plant.n}")
+        self.anchored = False
+        """Whether the last :meth:`act` applied the anchor's control."""
+        self._check_state = StateCheck(plant.state_low, plant.state_high)
+
+    def begin_walk(self) -> None:
+        """Start a new walk: the learner's walk ends; the belief is kept."""
+        self.learner.begin_walk()
+
+    def act(self, x: ArrayLike, explore: bool = True) -> FloatArray:
+        """The learner's control at ``x``, or, farther than ``radius`` cells from the
+        belief's goal, the control that goes straight there within the step limit.
+
+        Parameters
+        ----------
+        x
+            The plant's state, inside its box.
+        explore
+            Passed to :meth:`uwl.learner.Learner.act` where the learner's control is
+            applied; an anchored step is never a probe.
+
+        Returns
+        -------
+        FloatArray
+            The control (m,), within the limits K.
+
+        Raises
+        ------
+        UwlInputError
+            If ``x`` is not a finite state inside the box; nothing is changed.
+        """
+        xv = self._check_state("state x", x)
+        goal = self.belief.goal()
+        far = (self.belief.heard > 0 and float(np.linalg.norm(
+            (goal - xv) / self.learner.memory.width)) > self.radius)
+        y = self.learner.act(xv, explore=explore and not far)
+        self.anchored = far
+        if not far:
+            return y
+        made = as_vector("h(x, dx)", self.plant.h(xv, goal - xv), self.plant.m)
+        return shortened(made, self.limit)
+
+    def observe(self, x: ArrayLike, y: ArrayLike, x_next: ArrayLike, dR: float
+                ) -> StepMeasurement:
+        """Learn from one step, as :meth:`uwl.learner.Learner.observe`, and take its
+        feedback as evidence of the goal (:meth:`uwl.belief.GoalBelief.update`).
+
+        Parameters
+        ----------
+        x, x_next
+            The states before and after the step.
+        y
+            The control applied.
+        dR
+            The feedback, as the learner takes it.
+
+        Returns
+        -------
+        StepMeasurement
+            The learner's measurement of the step.
+
+        Raises
+        ------
+        UwlInputError
+            On a bad value; the learner and the belief are then left as they were.
+        """
+        measured = self.learner.observe(x, y, x_next, dR)  # checks every value first
+        self.belief.update(x, x_next, float(dR))
+        return measured
+
+    def __repr__(self) -> str:
+        return f"GoalAnchor({self.learner!r}, radius={self.radius}, belief={self.belief!r})"
