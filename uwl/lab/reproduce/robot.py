@@ -29,7 +29,9 @@ Pioneer (Ch. 7, App. IV-VI), and past the thesis: learning online behind a walki
     displacement in place of the learner, which measures what each robot realises of a
     perfect behaviour. The ``robot-fast-realised`` arm's learner credits the move the
     robot made rather than the control it asked for (``credit_move="realised"``), with
-    its targets kept small (:data:`REALISED_TARGET_LIMIT`).
+    its targets kept small (:data:`REALISED_TARGET_LIMIT`); the ``-anchored`` arms anchor
+    that learner to a belief of the wanted place built from the same clicks
+    (:class:`uwl.anchor.GoalAnchor`).
 
 Success on the robot is judged on the true positions: the top reward step held for the
 walk's last 20 steps (the ideal plant's rule); the top share is the share of those steps
