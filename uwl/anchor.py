@@ -9,10 +9,20 @@ teacher wants the state, from the same feedback the learner is given. Farther th
 ``radius`` memory cells from the belief's goal it applies the control that goes straight
 there, ``h(x, goal - x)`` (the inverse of 8-5) shortened to within the learner's step
 limit; nearer, the learner's own control. The learner is given every step as it was
-made, so it learns from the anchored moves as from its own. Not in the thesis.
+made, so it learns from the anchored moves as from its own. A person who answers late
+judges an earlier move: the belief weighs the walk's last moves by the learner's
+``credit_weights`` (belief-5), as the learner credits them. Not in the thesis.
+
+Measured (``docs/choices.md``): behind a walking person, where the robot's own loop makes
+most of the moves, it doubled the share of time at the wanted place on all 20 seeds; on
+the ideal plant it halved regret but lowered strict success, and with the simulated
+people of the teachers page, whose learner already succeeds, it did harm. Judge it on
+your own runs before relying on it.
 """
 
 from __future__ import annotations
+
+from collections import deque
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -71,11 +81,18 @@ class GoalAnchor:
                                 f"{plant.n}")
         self.anchored = False
         """Whether the last :meth:`act` applied the anchor's control."""
+        self.chances = np.asarray(learner.config.credit_weights, dtype=np.float64)
+        """The chance that a click is about the move ``d`` steps before the one it is heard
+        on (the learner's ``credit_weights``)."""
+        self.moves: deque[tuple[FloatArray, FloatArray]] = deque(maxlen=self.chances.size)
+        """The walk's last moves, newest first, that a click may be about."""
         self._check_state = StateCheck(plant.state_low, plant.state_high)
 
     def begin_walk(self) -> None:
-        """Start a new walk: the learner's walk ends; the belief is kept."""
+        """Start a new walk: the learner's walk ends, and the moves a late click may be
+        about; the belief is kept."""
         self.learner.begin_walk()
+        self.moves.clear()
 
     def act(self, x: ArrayLike, explore: bool = True) -> FloatArray:
         """The learner's control at ``x``, or, farther than ``radius`` cells from the
@@ -135,7 +152,11 @@ class GoalAnchor:
             On a bad value; the learner and the belief are then left as they were.
         """
         measured = self.learner.observe(x, y, x_next, dR)  # checks every value first
-        self.belief.update(x, x_next, float(dR))
+        xv, xn = self._check_state("state x", x), self._check_state("state x_next", x_next)
+        if self.moves and not np.array_equal(self.moves[0][1], xv):
+            self.moves.clear()  # a move that does not start where the last ended: a new walk
+        self.moves.appendleft((xv, xn))
+        self.belief.judge(list(self.moves), self.chances[:len(self.moves)], float(dR))
         return measured
 
     def __repr__(self) -> str:

@@ -32,6 +32,7 @@ move judged.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -142,28 +143,84 @@ class GoalBelief:
             If a state is not a finite vector of the box's size or ``feedback`` is not a
             finite number; the belief is then left as it was.
         """
-        a, b = self._scaled("state x", x), self._scaled("state x_next", x_next)
+        return self.judge([(x, x_next)], [1.0], feedback)
+
+    def judge(self, moves: Sequence[tuple[ArrayLike, ArrayLike]], chances: ArrayLike,
+              feedback: float) -> bool:
+        """Take a judgement of one of several recent moves as evidence (belief-5).
+
+        A person who answers late judges a move made before the one their click is heard
+        on. With the chance ``c_j`` that the click is about move ``j``::
+
+            P(feedback | G) = sum_j c_j P(feedback | G, move j) / sum_j c_j   (belief-5)
+
+        where a move that says nothing (nil, or on the box's boundary) answers either way
+        with chance 1/2.
+
+        Parameters
+        ----------
+        moves
+            The moves ``(x, x_next)`` the judgement may be about, in the plant's units:
+            the one it is heard on first, then earlier ones.
+        chances
+            The chance of each (as many, each at least 0, not all 0), e.g.
+            :attr:`uwl.config.LearnerConfig.credit_weights`.
+        feedback
+            The judgement: above 0 approves, below 0 disapproves, 0 says nothing.
+
+        Returns
+        -------
+        bool
+            Whether it was evidence: not when ``feedback`` is 0 or no move with a chance
+            above 0 says anything.
+
+        Raises
+        ------
+        UwlInputError
+            On a bad value; the belief is then left as it was.
+        """
+        c = np.asarray(chances, dtype=np.float64).reshape(-1)
+        if len(moves) == 0 or c.size != len(moves) or not np.all(np.isfinite(c)) or np.any(
+                c < 0) or not c.sum() > 0:
+            raise UwlInputError(f"chances must be one finite number >= 0 per move, not all "
+                                f"0: got {c.tolist()} for {len(moves)} move(s)")
+        ends = [(self._scaled("state x", a), self._scaled("state x_next", b))
+                for a, b in moves]
         d = as_number("feedback", feedback)
-        length = float(np.linalg.norm(b - a))
-        if d == 0.0 or length == 0.0 or np.any(np.abs(a) >= 1.0) or np.any(np.abs(b) >= 1.0):
+        if d == 0.0:
             return False
-        g = self._grid
-        towards = (np.linalg.norm(g - a, axis=1) - np.linalg.norm(g - b, axis=1)) / length
-        if self._radii.any():
-            nearer = 1.0 / (1.0 + np.exp(-self.sharpness * towards))
-            there = np.linalg.norm(g - b, axis=1)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                content = np.where(self._radii[:, None] > 0.0,
-                                   np.exp(-0.5 * (there / self._radii[:, None]) ** 2), 0.0)
-            # (belief-4): content with where the move ended, or it came nearer
-            approve = self.wrong + (1.0 - 2.0 * self.wrong) * np.maximum(nearer, content)
-        else:
-            approve = (self.wrong + (1.0 - 2.0 * self.wrong)
-                       / (1.0 + np.exp(-self.sharpness * towards)))[None, :]
+        rows, told = [], False
+        for (a, b), chance in zip(ends, c.tolist(), strict=True):
+            length = float(np.linalg.norm(b - a))
+            if chance == 0.0 or length == 0.0 or np.any(np.abs(a) >= 1.0) or np.any(
+                    np.abs(b) >= 1.0):
+                rows.append(np.full((len(self._radii), len(self._grid)), 0.5))
+                continue
+            told = True
+            rows.append(self._approve(a, b, length))
+        if not told:
+            return False
+        approve = rows[0] if len(rows) == 1 else np.tensordot(c / c.sum(), np.stack(rows), 1)
         evidence = np.log(approve) if d > 0 else np.log1p(-approve)
         self._log = (1.0 - 1.0 / self.memory) * self._log + evidence
         self.heard += 1
         return True
+
+    def _approve(self, a: FloatArray, b: FloatArray, length: float) -> FloatArray:
+        """P(approve | G, ρ) of the move from ``a`` to ``b`` (scaled), (belief-2, -4)."""
+        g = self._grid
+        towards = (np.linalg.norm(g - a, axis=1) - np.linalg.norm(g - b, axis=1)) / length
+        if not self._radii.any():
+            return np.asarray((self.wrong + (1.0 - 2.0 * self.wrong)
+                               / (1.0 + np.exp(-self.sharpness * towards)))[None, :])
+        nearer = 1.0 / (1.0 + np.exp(-self.sharpness * towards))
+        there = np.linalg.norm(g - b, axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            content = np.where(self._radii[:, None] > 0.0,
+                               np.exp(-0.5 * (there / self._radii[:, None]) ** 2), 0.0)
+        # (belief-4): content with where the move ended, or it came nearer
+        return np.asarray(self.wrong + (1.0 - 2.0 * self.wrong)
+                          * np.maximum(nearer, content))
 
     def posterior(self) -> FloatArray:
         """The posterior over :attr:`points`, summing to 1 (flat before any evidence)."""

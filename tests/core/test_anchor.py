@@ -114,3 +114,16 @@ def test_from_clicks_alone_it_finds_the_place_and_holds_near_it() -> None:
         ends.append(float(np.linalg.norm(np.asarray(result.end) - np.array(goal))))
     assert np.linalg.norm(a.belief.goal() - np.array(goal)) < 250.0
     assert ends[-1] < 300.0
+
+
+def test_a_late_click_is_weighed_over_the_walks_last_moves() -> None:
+    config = LearnerConfig(binary_feedback=True, credit_weights=(0.5, 0.5))
+    a = GoalAnchor(Learner(Mover(), config, seed=0))
+    a.observe([0.0, 0.0], [100.0, 0.0], [100.0, 0.0], 0.0)
+    a.observe([100.0, 0.0], [0.0, 100.0], [100.0, 100.0], 1.0)
+    expected = GoalBelief([-1500.0, -1500.0], [1500.0, 1500.0])
+    expected.judge([([100.0, 0.0], [100.0, 100.0]), ([0.0, 0.0], [100.0, 0.0])], [0.5, 0.5],
+                   1.0)
+    assert np.array_equal(a.belief.posterior(), expected.posterior())
+    a.begin_walk()
+    assert not a.moves

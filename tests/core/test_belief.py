@@ -163,3 +163,30 @@ def test_a_teacher_content_where_the_move_ended_is_a_second_reading() -> None:
 def test_a_negative_settled_radius_is_named() -> None:
     with pytest.raises(UwlInputError, match="settled radius"):
         GoalBelief([-1.0], [1.0], settled=(-1.0,))
+
+
+def test_a_late_judgement_weighs_each_move_it_may_be_about() -> None:
+    # heard on 0.2 -> 0.6 (chance 0.75), or about the move before, 0.6 -> 0.2 (0.25), which
+    # went straight at -1 and 0 and away from 1: P(approve) = 0.75 q(heard) + 0.25 q(before)
+    # = 0.347681, 0.347681, 0.652319 (belief-5)
+    b = line()
+    assert b.judge([([0.2], [0.6]), ([0.6], [0.2])], [0.75, 0.25], 1.0)
+    assert b.posterior() == pytest.approx([0.257985, 0.257985, 0.484030], abs=1e-6)
+
+
+def test_a_move_that_says_nothing_answers_either_way_by_chance() -> None:
+    # the earlier move starts on the boundary: 0.75 q(heard) + 0.25 / 2
+    b = line()
+    assert b.judge([([0.2], [0.6]), ([1.0], [0.6])], [0.75, 0.25], 1.0)
+    assert b.posterior() == pytest.approx([0.213541, 0.213541, 0.572918], abs=1e-6)
+    assert not b.judge([([1.0], [0.6])], [1.0], 1.0)  # nothing at all: no evidence
+    assert b.heard == 1
+
+
+@pytest.mark.parametrize("chances", [[1.0], [0.5, -0.5], [0.0, 0.0], [math.nan, 1.0]])
+def test_bad_chances_are_named_and_change_nothing(chances: list[float]) -> None:
+    b = line()
+    with pytest.raises(UwlInputError, match="chances"):
+        b.judge([([0.2], [0.6]), ([0.6], [0.2])], chances, 1.0)
+    assert b.heard == 0
+    assert b.posterior() == pytest.approx([1 / 3] * 3)
