@@ -42,7 +42,8 @@ LEARNER_NAMES = {"ideal": "ideal plant", "robot-thesis-limits": "robot, thesis's
                  "robot-fast-realised": "robot, fast, realised move",
                  "robot-fast-braking-realised": "robot, fast, realised move, braking person",
                  "ideal-anchored": "ideal plant, anchored",
-                 "robot-fast-anchored": "robot, fast, anchored"}
+                 "robot-fast-anchored": "robot, fast, anchored",
+                 "robot-fast-braking-anchored": "robot, fast, anchored, braking person"}
 TAUGHT_NAMES = {"robot-fast-taught": "fast", "robot-fast-forward-taught": "fast, forwards only",
                 "robot-fast-reacting-taught": "fast, reacting person",
                 "robot-thesis-limits-reacting-taught": "thesis's limits, reacting person",
@@ -113,6 +114,21 @@ def _contact_speeds(fb: dict[str, Any], ft: dict[str, Any], rb: dict[str, Any],
     return (f"The bodies meet at a median closing speed of {speeds[0]:.0f} mm/s against "
             f"{speeds[1]:.0f} (the taught displacement), and {speeds[2]:.0f} against "
             f"{speeds[3]:.0f} (the learner). ")
+
+
+def _braking_anchored(follow: dict[str, Any]) -> str:
+    """The anchored learner with and without the braking stop, as a sentence; empty where
+    either arm was not run."""
+    a, b = follow.get("robot-fast-anchored"), follow.get("robot-fast-braking-anchored")
+    if not (a and b):
+        return ""
+    gain = b.get("late_walks_top_share_above_unanchored")
+    beside = (f", higher than the unanchored learner's with the same stop on {gain['seeds']} "
+              f"of {gain['of']} seeds" if gain else "")
+    return (f"With the anchored learner: collisions {a['collisions']} → {b['collisions']}, "
+            f"late top share {a['late_walks_top_share']['median']:.3f} → "
+            f"{b['late_walks_top_share']['median']:.3f}{beside}, intimate zone "
+            f"{a['late_zones']['intimate']:.0%} → {b['late_zones']['intimate']:.0%}. ")
 
 
 def _robot(f: Callable[[dict[str, Any]], str]) -> Callable[[dict[str, Any]], str]:
@@ -277,15 +293,16 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "same 100 mm, while the memory is given what the field asked for (`uwl.lookahead`). "
         "On the ideal plant the realised move is `y` itself, so there the target limit and "
         "the plan differ from the default; the realised robot arms' ratios are to that "
-        "ideal arm. The sixth column's emergency stop takes the person to brake "
+        "ideal arm. The sixth column's and the last one's emergency stop takes the person to "
+        "brake "
         f"({BRAKING_PERSON_DECEL / 1000:g} m/s², below); every other arm's takes them to "
-        "keep their velocity. The last two anchor that learner to a belief of the wanted "
+        "keep their velocity. The last three anchor that learner to a belief of the wanted "
         "place (`uwl.anchor.GoalAnchor`): from the same clicks, a posterior over the place "
         "on a 50 mm grid (`uwl.belief.GoalBelief`: each judged move a soft half-plane, "
         "10% of clicks taken as wrong, the last 40 clicks' evidence weighing most); "
         f"farther than {ANCHOR_RADIUS:g} memory cells (150 mm) from its mean, the robot is "
         "asked for the way straight there within the same 100 mm, nearer it the "
-        "learner's own control. The anchored robot arm's ratios are to the anchored ideal "
+        "learner's own control. The anchored robot arms' ratios are to the anchored ideal "
         "arm.",
         "",
         "### The learner",
@@ -436,7 +453,7 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
             f"{realised['late_walks_top_share']['median']:.3f} → "
             f"{rb['late_walks_top_share']['median']:.3f}, intimate zone "
             f"{realised['late_zones']['intimate']:.0%} → {rb['late_zones']['intimate']:.0%}. "
-            f"{_contact_speeds(fb, ft, rb, realised)}"
+            f"{_contact_speeds(fb, ft, rb, realised)}{_braking_anchored(follow)}"
             f"The smallest distance between the bodies stays "
             f"{fb['min_distance_mm']['median']:.0f} mm and "
             f"{rb['min_distance_mm']['median']:.0f} mm (medians over seeds): a walker who "

@@ -279,7 +279,7 @@ allowed."""
 # -- follow-walking ----------------------------------------------------------------------------
 LEARNER_ARMS = ("ideal", "robot-thesis-limits", "robot-fast", "ideal-realised",
                 "robot-fast-realised", "robot-fast-braking-realised", "ideal-anchored",
-                "robot-fast-anchored")
+                "robot-fast-anchored", "robot-fast-braking-anchored")
 """The arms that learn: the ideal plant; the robot at the thesis's limits and a fast one,
 both with the following law, the region's wall and the place-holding servo, driving
 backwards when allowed; and the ideal plant and the fast robot again with a learner that
@@ -287,8 +287,9 @@ credits the realised move (:func:`arm_config`), the robot's ratios taken to that
 arm; the last with an emergency stop that takes the person to brake
 (:data:`BRAKING_PERSON_DECEL`); and the ideal plant and the fast robot with that learner
 anchored to a belief of the wanted place (:class:`uwl.anchor.GoalAnchor`, radius
-:data:`ANCHOR_RADIUS`). (The fast one forwards only and both behind a reacting person
-learnt as little as these on seeds 0 and 1; they run as taught arms, which cost a fifth.)"""
+:data:`ANCHOR_RADIUS`), the robot also with the braking stop. (The fast one forwards only
+and both behind a reacting person learnt as little as these on seeds 0 and 1; they run as
+taught arms, which cost a fifth.)"""
 REALISED_TARGET_LIMIT = 0.2
 """``target_limit`` of the ``-realised`` arm: targets of at most 100 mm per step (chosen on
 seeds 100-104 among 1, 0.5, 0.3, 0.2 and 0.1; ``docs/choices.md``)."""
