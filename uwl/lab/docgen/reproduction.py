@@ -487,6 +487,7 @@ def write_page(runs: Path, docs: Path, other: Path | None = None,
         lines += _holdout_lines(holdout)
     lines += ["", "## Choices where the thesis is silent", "", *CHOICES, "",
               "## What was tried where a claim did not reproduce", "", *TRIED,
+              *_weakness_lost(summaries.get("ch6-single-walk"), alt.get("ch6-single-walk")),
               ("- uwl's default is shown beside the thesis's method in the tables above."
                if shown_alt else
                "- uwl's default was not run on these protocols for this page. To add it: "
@@ -535,6 +536,28 @@ CHOICES = [
     "- **Figures**: drawn from the seed whose headline figure lies nearest the median "
     "(the lowest such seed).",
 ]
+
+def _weakness_lost(thesis: dict[str, Any] | None, default: dict[str, Any] | None
+                   ) -> list[str]:
+    """Why *A fails to stop at the lower peak* holds for the thesis's method and not for
+    uwl's default, where that is what was measured; else nothing."""
+    def claim(s: dict[str, Any] | None) -> dict[str, Any] | None:
+        return next((c for c in (s or {}).get("claims", [])
+                     if c["claim"] == "A fails to stop at the lower peak"), None)
+    mine, base = claim(default), claim(thesis)
+    if not (mine and base and base["verdict"] == "reproduced"
+            and mine["verdict"] != "reproduced"):
+        return []
+    return [f"- *A fails to stop at the lower peak* holds for the thesis's method (A does "
+            f"not stop on {base['measured']['rate']:.2f} of the seeds) and not for uwl's "
+            f"default ({mine['measured']['rate']:.2f}). The thesis's reason for A's "
+            "failure (6.3) is that a few new patterns among many old ones are slow to form "
+            "the new peak. uwl's hindsight writes a target for every state a walk passed as "
+            "soon as the reward rises, which removes that weakness. The claim could be kept "
+            "only by taking hindsight out of System A alone, a data-selection rule every "
+            "system shares as 8-6 and 8-7 are, which would make the method worse to keep a "
+            "claim of its weakness. So the verdict stands."]
+
 
 TRIED = [
     "- For the thesis's method, the sweeps of H and the initial weights in "
