@@ -23,16 +23,23 @@ your own runs before relying on it.
 from __future__ import annotations
 
 from collections import deque
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from uwl.belief import GoalBelief
+from uwl.checkpoint import learner_state, read_checkpoint, restore_learner, write_checkpoint
 from uwl.checks import FloatArray, StateCheck, as_number, as_vector
 from uwl.errors import UwlInputError
 from uwl.learner import Learner
 from uwl.lookahead import shortened
 from uwl.measurements import StepMeasurement
+from uwl.plant import Plant
+from uwl.teacher import Teacher
+
+ANCHOR_KEY = "anchor"
+"""The name under which a checkpoint keeps the anchor's settings and its belief."""
 
 
 class GoalAnchor:
@@ -71,6 +78,8 @@ class GoalAnchor:
         self.radius = as_number("radius", radius, 0.0)
         share = learner.config.target_limit if step is None else as_number(
             "step", step, 0.0, 1.0, low_open=True)
+        self.step = share
+        """The anchor's largest control as a share of K."""
         self.limit = share * np.asarray(plant.control_limit, dtype=np.float64)
         """The anchor's largest control per axis."""
         self.belief = belief if belief is not None else GoalBelief(plant.state_low,
@@ -158,6 +167,83 @@ class GoalAnchor:
         self.moves.appendleft((xv, xn))
         self.belief.judge(list(self.moves), self.chances[:len(self.moves)], float(dR))
         return measured
+
+    # -- checkpoints -------------------------------------------------------------------------
+    def save(self, path: str | Path, teacher: Teacher | None = None) -> None:
+        """Write the learner, the belief and the anchor's settings to one NPZ file,
+        atomically, as :meth:`uwl.learner.Learner.save` does.
+
+        Parameters
+        ----------
+        path
+            The file; missing folders are made.
+        teacher
+            A teacher whose own state is saved too, for :meth:`load` to restore.
+        """
+        meta, arrays = self.learner.state_dict() if teacher is None else learner_state(
+            self.learner, teacher)
+        moves = np.array([np.stack(m) for m in self.moves]).reshape(-1, 2, self.plant.n)
+        meta[ANCHOR_KEY] = {"radius": self.radius,
+                            "step": self.step,
+                            "belief": self.belief.settings()}
+        arrays = {**arrays, f"{ANCHOR_KEY}_evidence": self.belief.evidence,
+                  f"{ANCHOR_KEY}_moves": moves}
+        write_checkpoint(path, meta, arrays)
+
+    @classmethod
+    def load(cls, path: str | Path, plant: Plant, teacher: Teacher | None = None
+             ) -> GoalAnchor:
+        """Read an anchored learner written by :meth:`save`; it goes on as if it had never
+        stopped.
+
+        Parameters
+        ----------
+        path
+            The file.
+        plant
+            The plant to control, as for :meth:`uwl.learner.Learner.load`.
+        teacher
+            A teacher built as the one saved; its saved state is restored into it.
+
+        Returns
+        -------
+        GoalAnchor
+            The anchored learner as it was saved.
+
+        Raises
+        ------
+        UwlInputError
+            If the file is not an anchored learner's checkpoint or does not fit the plant,
+            naming the file and the problem.
+        """
+        meta, arrays = read_checkpoint(path)
+        saved = meta.pop(ANCHOR_KEY, None)
+        evidence = arrays.pop(f"{ANCHOR_KEY}_evidence", None)
+        moves = arrays.pop(f"{ANCHOR_KEY}_moves", None)
+        if not isinstance(saved, dict) or evidence is None or moves is None:
+            raise UwlInputError(f"{path}: not an anchored learner's checkpoint (use "
+                                f"Learner.load for a learner's)")
+        learner = restore_learner(meta, arrays, plant, str(path), Learner, same_class=True,
+                                  same_reward=True)
+        try:
+            belief = GoalBelief.restored(plant.state_low, plant.state_high,
+                                         saved.get("belief"), evidence)
+            anchor = cls(learner, as_number("radius", saved.get("radius"), 0.0),
+                         as_number("step", saved.get("step"), 0.0, 1.0, low_open=True),
+                         belief)
+            if (moves.ndim != 3 or moves.shape[1:] != (2, plant.n) or moves.dtype.kind != "f"
+                    or len(moves) > anchor.chances.size or not np.all(np.isfinite(moves))):
+                raise UwlInputError(f"the moves must be finite, (k, 2, {plant.n}) with k at "
+                                    f"most {anchor.chances.size}, got {moves.shape}")
+        except UwlInputError as exc:
+            raise UwlInputError(f"{path}: {exc}") from exc
+        anchor.moves.extend((np.array(m[0]), np.array(m[1])) for m in moves)
+        if teacher is not None:
+            state = meta.get("teacher")
+            if state is None:
+                raise UwlInputError(f"{path}: the checkpoint keeps no teacher's state")
+            teacher.restore(state)
+        return anchor
 
     def __repr__(self) -> str:
         return f"GoalAnchor({self.learner!r}, radius={self.radius}, belief={self.belief!r})"

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -236,6 +237,66 @@ class GoalBelief:
         variances of the axes), in the plant's units."""
         w, pts = self.posterior(), self.points
         return float(np.sqrt(w @ np.sum((pts - w @ pts) ** 2, axis=1)))
+
+    def settings(self) -> dict[str, Any]:
+        """The belief's settings as JSON values (``memory`` ``None`` for ``inf``): what
+        :meth:`restored` builds it from."""
+        cells = round(len(self._grid) ** (1.0 / self.low.size))
+        return {"cells": cells, "wrong": self.wrong, "sharpness": self.sharpness,
+                "memory": None if math.isinf(self.memory) else self.memory,
+                "settled": list(self.settled) if self._radii.any() else [],
+                "heard": self.heard}
+
+    @property
+    def evidence(self) -> FloatArray:
+        """A copy of the log evidence per settled radius and grid goal (radii, points)."""
+        return np.array(self._log)
+
+    @classmethod
+    def restored(cls, low: ArrayLike, high: ArrayLike, settings: object,
+                 evidence: ArrayLike) -> GoalBelief:
+        """A belief rebuilt from :meth:`settings` and :attr:`evidence`.
+
+        Parameters
+        ----------
+        low, high
+            The box, as the saved belief's.
+        settings
+            What :meth:`settings` gave.
+        evidence
+            What :attr:`evidence` gave.
+
+        Returns
+        -------
+        GoalBelief
+            The belief as it was.
+
+        Raises
+        ------
+        UwlInputError
+            If the settings are not a belief's, or the evidence is not finite or of the
+            grid's shape.
+        """
+        if not isinstance(settings, dict):
+            raise UwlInputError(f"a belief's settings must be a table, got {settings!r}")
+        try:
+            memory = settings["memory"]
+            belief = cls(low, high, settings["cells"], settings["wrong"],
+                         settings["sharpness"], math.inf if memory is None else memory,
+                         tuple(settings["settled"]))
+            heard = settings["heard"]
+        except (KeyError, TypeError) as exc:
+            raise UwlInputError(f"a belief's settings lack or mistype {exc}") from exc
+        if isinstance(heard, bool) or not isinstance(heard, int) or heard < 0:
+            raise UwlInputError(f"a belief's heard must be a whole number >= 0, got {heard!r}")
+        log = np.asarray(evidence)
+        if log.shape != belief._log.shape or log.dtype.kind != "f" or not np.all(
+                np.isfinite(log)):
+            raise UwlInputError(f"a belief's evidence must be finite floats of shape "
+                                f"{belief._log.shape}, got {log.dtype} {log.shape}")
+        belief._log = np.array(log, dtype=np.float64)
+        belief.heard = heard
+        return belief
 
     def forget(self) -> None:
         """Forget every judgement: the belief is flat again."""

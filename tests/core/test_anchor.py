@@ -9,12 +9,13 @@ way there, (1000, 500), shortened along its direction to the default step limit 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from tests.core.movers import Mover
-from uwl import Learner, LearnerConfig, UwlInputError, run_walk
+from uwl import Learner, LearnerConfig, UwlInputError, check_controller, run_walk
 from uwl.anchor import GoalAnchor
 from uwl.belief import GoalBelief
 from uwl.people import Judge, Person, distance_to, goal_progress
@@ -127,3 +128,60 @@ def test_a_late_click_is_weighed_over_the_walks_last_moves() -> None:
     assert np.array_equal(a.belief.posterior(), expected.posterior())
     a.begin_walk()
     assert not a.moves
+
+
+def clicking_mover() -> tuple[Mover, Person]:
+    goal = (-700.0, 700.0)
+    person = Person(Judge(goal_progress(distance_to(goal)), threshold=25.0, equal_within=None),
+                    comment_rate=0.3, wrong=0.1, seed=0)
+    return Mover(), person
+
+
+def test_it_passes_the_controller_check_with_a_save_and_load_round_trip() -> None:
+    plant, _ = clicking_mover()
+    config = LearnerConfig(binary_feedback=True, credit_weights=(0.5, 0.5))
+    report = check_controller(lambda s: GoalAnchor(Learner(plant, config, seed=s)), plant,
+                              teacher=lambda p: clicking_mover()[1], start=[1000.0, -1000.0])
+    assert report.ok, report.problems
+    assert report.saved
+
+
+def test_a_loaded_anchor_goes_on_as_the_saved_one(tmp_path: Path) -> None:
+    plant, person = clicking_mover()
+    a = GoalAnchor(Learner(plant, LearnerConfig(binary_feedback=True), seed=0), radius=2.0,
+                   step=0.5, belief=GoalBelief(plant.state_low, plant.state_high, memory=30.0,
+                                               settled=(0.0, 2.0)))
+    run_walk(a, plant, person, np.array([1000.0, -1000.0]), 40)
+    a.save(tmp_path / "a.npz", person)
+    b = GoalAnchor.load(tmp_path / "a.npz", plant)
+    assert (b.radius, b.step, b.belief.memory, b.belief.settled) == (2.0, 0.5, 30.0,
+                                                                     (0.0, 2.0))
+    assert np.array_equal(a.belief.posterior(), b.belief.posterior())
+    assert b.belief.heard == a.belief.heard > 0
+    for x in ([1000.0, -1000.0], [-300.0, 200.0]):
+        assert np.array_equal(a.act(x, explore=False), b.act(x, explore=False))
+
+
+def test_a_learners_checkpoint_is_not_an_anchors(tmp_path: Path) -> None:
+    learner = Learner(Mover(), seed=0)
+    learner.save(tmp_path / "l.npz")
+    with pytest.raises(UwlInputError, match="not an anchored learner's checkpoint"):
+        GoalAnchor.load(tmp_path / "l.npz", Mover())
+
+
+def test_a_broken_belief_in_the_file_is_named(tmp_path: Path) -> None:
+    from uwl.checkpoint import read_checkpoint, write_checkpoint
+
+    a = GoalAnchor(Learner(Mover(), seed=0))
+    a.save(tmp_path / "a.npz")
+    meta, arrays = read_checkpoint(tmp_path / "a.npz")
+    arrays["anchor_evidence"] = np.full((1, 5), np.nan)
+    write_checkpoint(tmp_path / "b.npz", meta, arrays)
+    with pytest.raises(UwlInputError, match=r"b\.npz: a belief's evidence"):
+        GoalAnchor.load(tmp_path / "b.npz", Mover())
+
+
+def test_an_anchors_checkpoint_is_not_a_learners(tmp_path: Path) -> None:
+    GoalAnchor(Learner(Mover(), seed=0)).save(tmp_path / "a.npz")
+    with pytest.raises(UwlInputError, match="unexpected arrays anchor_evidence"):
+        Learner.load(tmp_path / "a.npz", Mover())
