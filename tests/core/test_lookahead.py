@@ -133,3 +133,13 @@ def test_without_h_the_learner_acts_on_its_field() -> None:
 def test_a_bad_lookahead_is_named(bad: object) -> None:
     with pytest.raises(UwlInputError, match="lookahead"):
         LearnerConfig(lookahead=bad)  # type: ignore[arg-type]
+
+
+def test_shortened_keeps_the_direction_and_leaves_a_control_within_its_limit() -> None:
+    from uwl.lookahead import shortened
+
+    limit = np.array([200.0, 500.0])
+    # over by 350 / 200 = 1.75 on the first axis: (350, 175) / 1.75
+    assert shortened(np.array([350.0, 175.0]), limit) == pytest.approx([200.0, 100.0])
+    within = np.array([-150.0, 400.0])
+    assert np.array_equal(shortened(within, limit), within)
