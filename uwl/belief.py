@@ -110,6 +110,7 @@ class GoalBelief:
         self._log = np.zeros((len(self._radii), len(self._grid)))
         self.heard = 0
         """The judgements taken as evidence so far."""
+        self._goal: FloatArray | None = None
 
     @property
     def points(self) -> FloatArray:
@@ -205,6 +206,7 @@ class GoalBelief:
         evidence = np.log(approve) if d > 0 else np.log1p(-approve)
         self._log = (1.0 - 1.0 / self.memory) * self._log + evidence
         self.heard += 1
+        self._goal = None
         return True
 
     def _approve(self, a: FloatArray, b: FloatArray, length: float) -> FloatArray:
@@ -230,7 +232,11 @@ class GoalBelief:
 
     def goal(self) -> FloatArray:
         """The posterior mean goal, in the plant's units (n,)."""
-        return np.asarray(self.posterior() @ self.points, dtype=np.float64)
+        # kept until the next evidence: a controller asks for it every step, and the
+        # evidence changes on the few steps that are judged
+        if self._goal is None:
+            self._goal = np.asarray(self.posterior() @ self.points, dtype=np.float64)
+        return np.array(self._goal)
 
     def spread(self) -> float:
         """The posterior's standard deviation about :meth:`goal` (the root of the summed
@@ -296,12 +302,14 @@ class GoalBelief:
                                 f"{belief._log.shape}, got {log.dtype} {log.shape}")
         belief._log = np.array(log, dtype=np.float64)
         belief.heard = heard
+        belief._goal = None
         return belief
 
     def forget(self) -> None:
         """Forget every judgement: the belief is flat again."""
         self._log = np.zeros_like(self._log)
         self.heard = 0
+        self._goal = None
 
     def __repr__(self) -> str:
         return (f"GoalBelief({len(self._grid)} points, wrong={self.wrong}, "

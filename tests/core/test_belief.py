@@ -190,3 +190,13 @@ def test_bad_chances_are_named_and_change_nothing(chances: list[float]) -> None:
         b.judge([([0.2], [0.6]), ([0.6], [0.2])], chances, 1.0)
     assert b.heard == 0
     assert b.posterior() == pytest.approx([1 / 3] * 3)
+
+
+def test_the_goal_is_given_as_a_copy_and_follows_new_evidence() -> None:
+    b = line()
+    b.update([0.2], [0.6], 1.0)
+    g = b.goal()
+    g[0] = 99.0  # the caller's copy
+    assert b.goal() == pytest.approx([0.509699], abs=1e-6)
+    b.update([0.2], [0.6], -1.0)  # an approval and a disapproval of one move cancel out
+    assert b.goal() == pytest.approx([0.0], abs=1e-12)
