@@ -29,7 +29,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from uwl.belief import GoalBelief
-from uwl.checkpoint import learner_state, read_checkpoint, restore_learner, write_checkpoint
+from uwl.checkpoint import (
+    learner_state,
+    read_checkpoint,
+    restore_learner,
+    restore_teacher,
+    write_checkpoint,
+)
 from uwl.checks import FloatArray, StateCheck, as_number, as_vector
 from uwl.errors import UwlInputError
 from uwl.learner import Learner
@@ -180,8 +186,7 @@ class GoalAnchor:
         teacher
             A teacher whose own state is saved too, for :meth:`load` to restore.
         """
-        meta, arrays = self.learner.state_dict() if teacher is None else learner_state(
-            self.learner, teacher)
+        meta, arrays = learner_state(self.learner, teacher)
         moves = np.array([np.stack(m) for m in self.moves]).reshape(-1, 2, self.plant.n)
         meta[ANCHOR_KEY] = {"radius": self.radius,
                             "step": self.step,
@@ -239,10 +244,7 @@ class GoalAnchor:
             raise UwlInputError(f"{path}: {exc}") from exc
         anchor.moves.extend((np.array(m[0]), np.array(m[1])) for m in moves)
         if teacher is not None:
-            state = meta.get("teacher")
-            if state is None:
-                raise UwlInputError(f"{path}: the checkpoint keeps no teacher's state")
-            teacher.restore(state)
+            restore_teacher(meta, teacher, path)
         return anchor
 
     def __repr__(self) -> str:

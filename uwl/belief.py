@@ -213,7 +213,7 @@ class GoalBelief:
         """P(approve | G, ρ) of the move from ``a`` to ``b`` (scaled), (belief-2, -4)."""
         g = self._grid
         towards = (np.linalg.norm(g - a, axis=1) - np.linalg.norm(g - b, axis=1)) / length
-        if not self._radii.any():
+        if not self._radii.any():  # (belief-2) as first written: stored runs replay to the bit
             return np.asarray((self.wrong + (1.0 - 2.0 * self.wrong)
                                / (1.0 + np.exp(-self.sharpness * towards)))[None, :])
         nearer = 1.0 / (1.0 + np.exp(-self.sharpness * towards))

@@ -643,14 +643,26 @@ def load_learner(path: str | Path, plant: Plant, build: Build[L],
     learner = restore_learner(meta, arrays, plant, str(path), build, same_class=True,
                               same_reward=not any_reward)
     if teacher is not None:
-        saved = meta.get("teacher")
-        if saved is None:
-            raise UwlInputError(f"{path}: the checkpoint keeps no teacher's state")
-        try:
-            teacher.restore(saved)
-        except UwlInputError as exc:
-            raise UwlInputError(f"{path}: {exc}") from exc
+        restore_teacher(meta, teacher, path)
     return learner
+
+
+def restore_teacher(meta: dict[str, Any], teacher: Teacher, path: str | Path) -> None:
+    """Restore the teacher's state a checkpoint's header keeps into ``teacher``.
+
+    Raises
+    ------
+    UwlInputError
+        Naming ``path``, if the header keeps no teacher's state or not one ``teacher``
+        takes; the teacher is then left as it was.
+    """
+    saved = meta.get("teacher")
+    if saved is None:
+        raise UwlInputError(f"{path}: the checkpoint keeps no teacher's state")
+    try:
+        teacher.restore(saved)
+    except UwlInputError as exc:
+        raise UwlInputError(f"{path}: {exc}") from exc
 
 
 def clone_learner(learner: L, build: Build[L], config: LearnerConfig | None = None,

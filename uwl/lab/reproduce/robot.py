@@ -592,27 +592,27 @@ def run_follow(options: ReproduceOptions) -> dict[str, Any]:
     half = budget.switch // 2
     summary: dict[str, Any] = {"budget": {"walks": budget.walks, "steps": budget.steps,
                                           "switch": budget.switch, "hold": budget.hold}}
+    late_shares: dict[str, list[float]] = {}  # per arm, per seed: the late walks' top share
     for arm in ARMS:
         rows = [s[arm]["walks"] for s in per_seed]
         success = [float(np.mean([w["success"] for w in r])) for r in rows]
         regret = [float(np.sum([w["regret"] for w in r])) for r in rows]
         late_walks = [[w for w in r if budget.switch - half < w["walk"] <= budget.switch
                        or w["walk"] > budget.walks - half] for r in rows]
+        late_shares[arm] = [float(np.mean([w["late_top_share"] for w in r]))
+                            for r in late_walks]
         a: dict[str, Any] = {
             "success_rate": spread(success), "regret": spread(regret),
             "top_share": spread([float(np.mean([w["late_top_share"] for w in r]))
                                  for r in rows]),
-            "late_walks_top_share": spread([float(np.mean([w["late_top_share"] for w in r]))
-                                            for r in late_walks]),
+            "late_walks_top_share": spread(late_shares[arm]),
             "walks_to_competence_left": spread([_competence(r, 1, budget.switch) for r in rows]),
             "walks_to_competence_right": spread([_competence(r, budget.switch + 1,
                                                              budget.walks) for r in rows]),
             "first_walk_regret": spread([r[0]["regret"] for r in rows])}
         if arm not in IDEAL_ARMS:
             a["first_walk_distance_error_mm"] = spread([r[0]["distance_error_mm"] for r in rows])
-            late = [w for r in rows for w in r
-                    if budget.switch - half < w["walk"] <= budget.switch
-                    or w["walk"] > budget.walks - half]
+            late = [w for r in late_walks for w in r]
             a["late_zones"] = {z: round(float(np.mean([w["zones"][z] for w in late])), 4)
                                for z in ("intimate", "personal", "social", "public")}
             a["late_distance_error_mm"] = spread([w["distance_error_mm"] for w in late])
@@ -632,10 +632,7 @@ def run_follow(options: ReproduceOptions) -> dict[str, Any]:
     for arm in ARMS:  # an anchored arm against the same plant's unanchored learner, per seed
         base = arm.removesuffix("-anchored") + "-realised"
         if arm.endswith("-anchored") and base in ARMS:
-            mine, theirs = ([float(np.mean([w["late_top_share"] for w in s[a]["walks"]
-                                            if budget.switch - half < w["walk"] <= budget.switch
-                                            or w["walk"] > budget.walks - half]))
-                             for s in per_seed] for a in (arm, base))
+            mine, theirs = late_shares[arm], late_shares[base]
             summary[arm]["late_walks_top_share_above_unanchored"] = {
                 "seeds": int(sum(m > t for m, t in zip(mine, theirs, strict=True))),
                 "of": len(mine)}
