@@ -7,17 +7,19 @@ robot behind a walker), it points the right way but too weakly and loosely to br
 state back. :class:`GoalAnchor` keeps a :class:`~uwl.belief.GoalBelief` of where the
 teacher wants the state, from the same feedback the learner is given. Farther than
 ``radius`` memory cells from the belief's goal it applies the control that goes straight
-there, ``h(x, goal - x)`` (the inverse of 8-5) shortened to within the learner's step
-limit; nearer, the learner's own control. The learner is given every step as it was
+there, ``h(o, goal - o)`` (the inverse of 8-5) shortened to within the step limit, from
+the origin ``o`` the plant's next step starts from (:meth:`uwl.plant.Plant.step_origin`:
+``x`` itself unless the plant's own loop holds the last step's place); nearer, the
+learner's own control. The learner is given every step as it was
 made, so it learns from the anchored moves as from its own. A person who answers late
 judges an earlier move: the belief weighs the walk's last moves by the learner's
 ``credit_weights`` (belief-5), as the learner credits them. Not in the thesis.
 
 Measured (``docs/choices.md``): behind a walking person, where the robot's own loop makes
-most of the moves, it doubled the share of time at the wanted place on all 20 seeds; on
-the ideal plant it halved regret but lowered strict success, and with the simulated
-people of the teachers page, whose learner already succeeds, it did harm. Judge it on
-your own runs before relying on it.
+most of the moves, it tripled the share of time at the wanted place, higher on all 20
+seeds; on the ideal plant it halved regret but lowered strict success, and with the
+simulated people of the teachers page, whose learner already succeeds, it did harm. Judge
+it on your own runs before relying on it.
 """
 
 from __future__ import annotations
@@ -111,7 +113,8 @@ class GoalAnchor:
 
     def act(self, x: ArrayLike, explore: bool = True) -> FloatArray:
         """The learner's control at ``x``, or, farther than ``radius`` cells from the
-        belief's goal, the control that goes straight there within the step limit.
+        belief's goal, the control that goes straight there within the step limit, from
+        where the plant's next step starts (:meth:`uwl.plant.Plant.step_origin`).
 
         Parameters
         ----------
@@ -139,7 +142,9 @@ class GoalAnchor:
         self.anchored = far
         if not far:
             return y
-        made = as_vector("h(x, dx)", self.plant.h(xv, goal - xv), self.plant.m)
+        # a plant whose loop holds the last step's place moves from there, not from x
+        origin = as_vector("step_origin(x)", self.plant.step_origin(xv), self.plant.n)
+        made = as_vector("h(x, dx)", self.plant.h(origin, goal - origin), self.plant.m)
         return shortened(made, self.limit)
 
     def observe(self, x: ArrayLike, y: ArrayLike, x_next: ArrayLike, dR: float

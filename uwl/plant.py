@@ -171,6 +171,27 @@ class Plant(ABC):
         """
         return np.zeros(self.n)
 
+    def step_origin(self, x: FloatArray) -> FloatArray:
+        """The state the next step from ``x`` starts from, as far as ``y`` is concerned.
+
+        A plant whose own loop holds the place the last step was to reach (a servo) moves
+        the state from that place by ``y``, not from ``x``; a controller that wants the
+        state at a goal ``G`` then asks for ``h(o, G - o)`` from the origin ``o`` this
+        returns. It is ``x`` itself for a plant whose steps start where the state is (the
+        default), and for any state the plant did not step to last.
+
+        Parameters
+        ----------
+        x
+            The state, shape ``(n,)``.
+
+        Returns
+        -------
+        numpy.ndarray
+            The origin, shape ``(n,)``; a copy of ``x`` by default.
+        """
+        return np.array(x, dtype=np.float64)
+
     @abstractmethod
     def reward(self, x: FloatArray) -> float:
         """The reward ``r(x)`` in [0, 1] of state ``x`` (3-1).

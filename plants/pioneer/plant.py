@@ -333,10 +333,8 @@ class PioneerSocialPositioning(SocialPositioning):
         if self._last is None or not np.array_equal(xv, self._last):
             self.place(xv)
         assert self.loop is not None and self._social is not None and self.world is not None
-        anchor = xv
-        if self.servo_gain is not None and self.hold_place and self._ref is not None:
-            # the place the robot was told to be, kept within one step's K of where it is
-            anchor = xv + np.clip(self._ref - xv, -self.control_limit, self.control_limit)
+        # the place the robot was told to be, kept within one step's K of where it is
+        anchor = self.step_origin(xv)
         self._social.hold(anchor, yv)
         self._ref = None if self._social.goal is None else self._social.goal.copy()
         self.true_p_start = self.world.true_p()
@@ -351,6 +349,27 @@ class PioneerSocialPositioning(SocialPositioning):
         self._last = x_next.copy()
         self._added = (xv.copy(), x_next.copy(), anchor - xv)
         return x_next, bool(np.any(x_next != est.p))
+
+    def step_origin(self, x: FloatArray) -> FloatArray:
+        """Where a step from ``x`` starts: with the servo and ``hold_place``, the place the
+        last step was to reach, kept within ``K`` per axis of ``x``, as :meth:`step` takes
+        it (:meth:`uwl.plant.Plant.step_origin`); else ``x``.
+
+        Parameters
+        ----------
+        x
+            The estimated ``p`` (mm); only the state the last step ended at holds a place.
+
+        Returns
+        -------
+        numpy.ndarray
+            The origin (mm), shape ``(2,)``.
+        """
+        xv = np.array(x, dtype=np.float64)
+        if (self.servo_gain is None or not self.hold_place or self._ref is None
+                or self._last is None or not np.array_equal(xv, self._last)):
+            return xv
+        return np.asarray(xv + np.clip(self._ref - xv, -self.control_limit, self.control_limit))
 
     def loop_move(self, x: FloatArray, y: FloatArray, x_next: FloatArray) -> FloatArray:
         """What the servo added to the last step on its own: with ``hold_place`` and

@@ -48,6 +48,20 @@ def test_a_step_share_sets_the_limit() -> None:
     assert anchored(step=0.2).act([0.0, 0.0]) == pytest.approx([100.0, 50.0])
 
 
+class HeldMover(Mover):
+    """A mover whose loop holds a place: its next step starts 200 to the right of x."""
+
+    def step_origin(self, x: np.ndarray) -> np.ndarray:
+        return np.asarray(x, dtype=np.float64) + np.array([200.0, 0.0])
+
+
+def test_it_goes_for_the_goal_from_where_the_plants_step_starts() -> None:
+    # from the origin (200, 0) the way to (1000, 500) is (800, 500), shortened along its
+    # direction to 400 per axis: (400, 250); from x itself it would be (400, 200)
+    a = GoalAnchor(Learner(HeldMover(), seed=0), belief=Held((1000.0, 500.0)))
+    assert a.act([0.0, 0.0]) == pytest.approx([400.0, 250.0])
+
+
 def test_near_the_goal_the_learner_acts() -> None:
     # 100 from the goal is 2 cells of 50, within the radius of 3
     a = anchored()

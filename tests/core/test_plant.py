@@ -205,3 +205,12 @@ def test_sample_start() -> None:
 def test_sample_start_on_a_flat_plant_raises() -> None:
     with pytest.raises(UwlInputError, match="slope"):
         Flat().sample_start(np.random.default_rng(0), "slope")
+
+
+def test_a_step_starts_where_the_state_is_by_default() -> None:
+    plant = Integrator()
+    x = np.array([1.0, -2.0])
+    origin = plant.step_origin(x)
+    assert np.array_equal(origin, x)
+    origin[0] = 9.0  # a copy: the caller's state is not changed through it
+    assert x[0] == 1.0

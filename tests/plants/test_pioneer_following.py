@@ -261,6 +261,21 @@ def test_holding_the_place_starts_from_the_last_goal() -> None:
     assert goal == pytest.approx(x1 + np.array([0.0, 100.0]))  # from the estimate
 
 
+def test_a_held_step_starts_at_the_place_the_last_step_was_to_reach() -> None:
+    from plants.pioneer.plant import standing
+
+    x0 = np.array([-700.0, 700.0])
+    for hold in (True, False):
+        plant = PioneerSocialPositioning("one-peak", person=standing, seed=0, walls=True,
+                                         controller=FAST, servo_gain=1.0, hold_place=hold)
+        assert np.array_equal(plant.step_origin(x0), x0)  # nothing held yet
+        x1, _ = plant.step(x0, np.array([300.0, 0.0]))
+        # held: the first step's place, (-400, 700), kept within K = 500 of x1
+        held = x1 + np.clip(np.array([-400.0, 700.0]) - x1, -500, 500)
+        assert plant.step_origin(x1) == pytest.approx(held if hold else x1)
+        assert np.array_equal(plant.step_origin(x0), x0)  # not where the last step ended
+
+
 def test_the_loop_move_is_what_holding_the_place_added() -> None:
     from plants.pioneer.plant import standing
 

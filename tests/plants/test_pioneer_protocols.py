@@ -76,3 +76,30 @@ def test_the_braking_arms_stop_for_a_person_who_brakes(runs: Path) -> None:
         assert plant.loop is not None
         stop = next(b for b in plant.loop.behaviours if isinstance(b, EmergencyStop))
         assert stop.person_decel == decel
+
+
+def test_an_arm_whose_computation_changed_is_redone_alone(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import json
+
+    from uwl.lab.reproduce import robot
+
+    budget = robot.QUICK
+    ran: list[str] = []
+
+    def fake_arm(arm: str, seed: int, b: object, folder: Path) -> dict[str, object]:
+        ran.append(arm)
+        return {"walks": [{"walk": i + 1} for i in range(budget.walks)]}
+
+    monkeypatch.setattr(robot, "follow_arm", fake_arm)
+    robot.follow_seed(0, tmp_path, budget)
+    assert ran == list(robot.ARMS)  # a first run computes every arm
+    path = tmp_path / "seed-0" / "results.json"
+    stored = json.loads(path.read_text())
+    changed = "robot-fast-anchored"
+    assert stored[changed]["format"] == robot.ARM_FORMATS[changed]
+    stored[changed]["format"] = 1  # as stored before its computation changed
+    path.write_text(json.dumps(stored))
+    ran.clear()
+    robot.follow_seed(0, tmp_path, budget)
+    assert ran == [changed]

@@ -13,19 +13,23 @@ in it is typed in by hand. To rebuild it::
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import shutil
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from uwl.belief import GoalBelief
 from uwl.checkpoint import atomic_write_bytes
-from uwl.lab.reproduce.robot import ANCHOR_RADIUS, BRAKING_PERSON_DECEL
+from uwl.lab.reproduce.robot import ANCHOR_RADIUS, BRAKING_PERSON_DECEL, ROBOT_ANCHOR_STEP
 
 FIGURES = {"ch7-moves": ("fig7-4-moves.png",),
            "ch7-pre-learnt": ("fig7-5-replay-forward.png", "fig7-6-replay-backward.png"),
            "follow-walking": ("follow-success.png", "follow-estimate-error.png",
                               "follow-top-view.png", "follow-top-view.gif")}
+_BELIEF = inspect.signature(GoalBelief).parameters
+"""The belief's defaults, which the anchored arms run with."""
 
 
 def _s(d: dict[str, Any] | None, unit: str = "", digits: int = 0) -> str:
@@ -299,11 +303,14 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "keep their velocity. The last three anchor that learner to a belief of the wanted "
         "place (`uwl.anchor.GoalAnchor`): from the same clicks, a posterior over the place "
         "on a 50 mm grid (`uwl.belief.GoalBelief`: each judged move a soft half-plane, "
-        "10% of clicks taken as wrong, the last 40 clicks' evidence weighing most); "
+        f"{_BELIEF['wrong'].default:.0%} of clicks taken as wrong, the last "
+        f"{_BELIEF['memory'].default:g} clicks' evidence weighing most); "
         f"farther than {ANCHOR_RADIUS:g} memory cells (150 mm) from its mean, the robot is "
-        "asked for the way straight there within the same 100 mm, nearer it the "
-        "learner's own control. The anchored robot arms' ratios are to the anchored ideal "
-        "arm.",
+        "asked for the way straight there from the place its servo holds "
+        "(`Plant.step_origin`), within the whole "
+        f"K ({ROBOT_ANCHOR_STEP:g} K, as the taught displacement) on the robot and within "
+        "the learner's 100 mm on the ideal plant, nearer it the learner's own control. The "
+        "anchored robot arms' ratios are to the anchored ideal arm.",
         "",
         "### The learner",
         "",

@@ -298,7 +298,16 @@ REALISED_LOOKAHEAD = 5
 the target limit (chosen on seeds 100-103 among 3, 5, 10 and 20; ``docs/choices.md``)."""
 ANCHOR_RADIUS = 3.0
 """The ``-anchored`` arms' radius in memory cells (150 mm): nearer the believed place the
-learner's own control (chosen on seeds 100-103 among 0, 1.5, 3 and 6; ``docs/choices.md``)."""
+learner's own control (chosen on seeds 100-103 among 0, 1.5, 3 and 6, and again on seeds
+100-119 with :data:`ROBOT_ANCHOR_STEP`; ``docs/choices.md``)."""
+ROBOT_ANCHOR_STEP = 1.0
+"""The robot's ``-anchored`` arms' anchor step as a share of K: the whole K, as the taught
+displacement's, from the place the servo holds (:meth:`uwl.plant.Plant.step_origin`).
+Chosen on seeds 100-119 among 0.2 (the learner's target limit, the ideal plant's anchored
+arm's), 0.5 and 1; ``docs/choices.md``."""
+ARM_FORMATS = {"robot-fast-anchored": 2, "robot-fast-braking-anchored": 2}
+"""Per arm, bumped when that arm's computation changes, so that its stored results alone are
+redone (1 when not named)."""
 TAUGHT_ARMS = ("robot-fast-taught", "robot-fast-forward-taught", "robot-fast-reacting-taught",
                "robot-thesis-limits-reacting-taught", "robot-fast-vi11-taught",
                "robot-fast-braking-taught")
@@ -487,7 +496,8 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
     else:
         learner = Learner(plant, config or arm_config(arm), seed=seed)
         if arm.endswith("-anchored"):
-            learner = GoalAnchor(learner, radius=ANCHOR_RADIUS)
+            step = None if arm in IDEAL_ARMS else ROBOT_ANCHOR_STEP
+            learner = GoalAnchor(learner, radius=ANCHOR_RADIUS, step=step)
     teacher = _person(plant, seed)
     starts = draw_starts(plant, budget.walks, budget.slope_starts, seed)
     walks: list[dict[str, Any]] = []
@@ -569,8 +579,12 @@ def follow_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
     result: dict[str, Any] = {"key": key}
     for arm in ARMS:  # an arm already run with this budget and format is kept
         kept = old.get(arm)
-        if kept is None or len(kept.get("walks", ())) != budget.walks:
+        fmt = ARM_FORMATS.get(arm, 1)
+        if (kept is None or len(kept.get("walks", ())) != budget.walks
+                or kept.get("format", 1) != fmt):
             kept = follow_arm(arm, seed, budget, folder)
+            if fmt != 1:
+                kept = {**kept, "format": fmt}
         result[arm] = kept
         write_json(path, result)
     return result
