@@ -16,10 +16,10 @@ judges an earlier move: the belief weighs the walk's last moves by the learner's
 ``credit_weights`` (belief-5), as the learner credits them. Not in the thesis.
 
 Measured (``docs/choices.md``): behind a walking person, where the robot's own loop makes
-most of the moves, it tripled the share of time at the wanted place, higher on all 20
-seeds; on the ideal plant it halved regret but lowered strict success, and with the
-simulated people of the teachers page, whose learner already succeeds, it did harm. Judge
-it on your own runs before relying on it.
+most of the moves, it more than doubled the share of time at the wanted place, higher on all 20
+seeds; on the ideal plant it halved regret and raised strict success; with the simulated
+people of the teachers page, whose learner already succeeds, it did harm. Judge it on your
+own runs before relying on it.
 """
 
 from __future__ import annotations

@@ -45,6 +45,11 @@ MAX_POINTS = 250_000
 """The most grid points a belief holds when its cells per axis are not given."""
 DEFAULT_CELLS = 61
 """Grid points per axis on a box of one or two axes (50 mm on the social plant's ±1.5 m)."""
+CONTENT_RADII = (0.0, 2.0, 4.0, 8.0)
+"""The default ``settled`` radii ρ of (belief-4), in grid steps: a teacher who judges
+progress alone (0), or one content with a move that ends within 2, 4 or 8 steps of the goal
+(100, 200 or 400 mm on the social plant). Chosen on seeds 100-119 of ``follow-walking``
+against progress alone (``docs/choices.md``)."""
 
 
 class GoalBelief:
@@ -66,10 +71,10 @@ class GoalBelief:
         M of (belief-3), at least 1: old evidence weighs ``(1 - 1/M)`` less with each new
         judgement; ``inf`` forgets nothing.
     settled
-        The radii ρ of (belief-4) in grid steps, each at least 0 (0: progress alone); none,
-        the default, is progress alone (belief-2). On the ideal social plant with
-        ``ch6-clicks``' person (0, 2, 4, 8) found the place better; behind a walker, on
-        noisy estimates, it was worse (``docs/choices.md``).
+        The radii ρ of (belief-4) in grid steps, each at least 0 (0: progress alone); by
+        default :data:`CONTENT_RADII`; none, ``()``, is progress alone (belief-2). With
+        ``ch6-clicks``' person the default found the place better than progress alone,
+        on the ideal social plant and behind a walker (``docs/choices.md``).
 
     Raises
     ------
@@ -79,7 +84,7 @@ class GoalBelief:
 
     def __init__(self, low: ArrayLike, high: ArrayLike, cells: int | None = None,
                  wrong: float = 0.15, sharpness: float = 10.0, memory: float = 40.0,
-                 settled: tuple[float, ...] = ()):
+                 settled: tuple[float, ...] = CONTENT_RADII):
         lo = np.asarray(low, dtype=np.float64).reshape(-1)
         hi = as_vector("high", high, lo.size)
         if lo.size == 0 or not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))

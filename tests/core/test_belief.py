@@ -16,11 +16,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from uwl import UwlInputError
-from uwl.belief import GoalBelief
+from uwl.belief import CONTENT_RADII, GoalBelief
 
 
 def line(memory: float = math.inf) -> GoalBelief:
-    return GoalBelief([-1.0], [1.0], cells=3, wrong=0.1, sharpness=2.0, memory=memory)
+    """Progress alone (belief-2), the model the hand-worked numbers below work on."""
+    return GoalBelief([-1.0], [1.0], cells=3, wrong=0.1, sharpness=2.0, memory=memory,
+                      settled=())
 
 
 def test_an_approval_weighs_each_goal_by_its_share_of_the_move() -> None:
@@ -200,3 +202,10 @@ def test_the_goal_is_given_as_a_copy_and_follows_new_evidence() -> None:
     assert b.goal() == pytest.approx([0.509699], abs=1e-6)
     b.update([0.2], [0.6], -1.0)  # an approval and a disapproval of one move cancel out
     assert b.goal() == pytest.approx([0.0], abs=1e-12)
+
+
+def test_by_default_a_teacher_may_be_content_with_where_a_move_ended() -> None:
+    b = GoalBelief([-1.0], [1.0])
+    assert b.settled == CONTENT_RADII
+    assert b.settings()["settled"] == list(CONTENT_RADII)
+    assert GoalBelief([-1.0], [1.0], settled=()).settings()["settled"] == []

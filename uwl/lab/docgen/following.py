@@ -91,15 +91,23 @@ def _anchored(follow: dict[str, Any]) -> list[str]:
         f"({realised['late_zones']['intimate']:.0%}). {_per_seed_gain(follow)}"
         f"Its strict success is still "
         f"{anchored['success_rate']['median']:.2f}. On the ideal plant the anchor "
-        f"raises the top share over all walks to "
+        f"takes the top share over all walks to "
         f"{ideal_anchored['top_share']['median']:.2f} (from "
-        f"{follow['ideal-realised']['top_share']['median']:.2f}) and lowers success to "
+        f"{follow['ideal-realised']['top_share']['median']:.2f}) and success to "
         f"{ideal_anchored['success_rate']['median']:.2f} (from "
         f"{follow['ideal-realised']['success_rate']['median']:.2f}), with regret "
         f"{ideal_anchored['regret']['median']:.0f} against "
-        f"{follow['ideal-realised']['regret']['median']:.0f}: it finds the place "
-        "sooner, but a belief off the top step by more than the radius pulls a state "
-        "that was holding it. What else was tried is in `docs/choices.md`."]
+        f"{follow['ideal-realised']['regret']['median']:.0f}"
+        f"{_ideal_cost(ideal_anchored, follow['ideal-realised'])}. What else was tried is "
+        "in `docs/choices.md`."]
+
+
+def _ideal_cost(anchored: dict[str, Any], alone: dict[str, Any]) -> str:
+    """Why the anchor costs strict success on the ideal plant, where it does."""
+    if anchored["success_rate"]["median"] >= alone["success_rate"]["median"]:
+        return ""
+    return (": it finds the place sooner, but a belief off the top step by more than the "
+            "radius pulls a state that was holding it")
 
 
 def _ratio(a: dict[str, Any], key: str) -> str:
@@ -303,7 +311,9 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "keep their velocity. The last three anchor that learner to a belief of the wanted "
         "place (`uwl.anchor.GoalAnchor`): from the same clicks, a posterior over the place "
         "on a 50 mm grid (`uwl.belief.GoalBelief`: each judged move a soft half-plane, "
-        f"{_BELIEF['wrong'].default:.0%} of clicks taken as wrong, the last "
+        "or a person content with a move that ends within "
+        f"{'/'.join(f'{50 * r:g}' for r in _BELIEF['settled'].default if r > 0)} mm of "
+        f"the place, {_BELIEF['wrong'].default:.0%} of clicks taken as wrong, the last "
         f"{_BELIEF['memory'].default:g} clicks' evidence weighing most); "
         f"farther than {ANCHOR_RADIUS:g} memory cells (150 mm) from its mean, the robot is "
         "asked for the way straight there from the place its servo holds "

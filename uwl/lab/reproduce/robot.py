@@ -305,7 +305,7 @@ ROBOT_ANCHOR_STEP = 1.0
 displacement's, from the place the servo holds (:meth:`uwl.plant.Plant.step_origin`).
 Chosen on seeds 100-119 among 0.2 (the learner's target limit, the ideal plant's anchored
 arm's), 0.5 and 1; ``docs/choices.md``."""
-ARM_FORMATS = {"robot-fast-anchored": 2, "robot-fast-braking-anchored": 2}
+ARM_FORMATS = {"ideal-anchored": 2, "robot-fast-anchored": 3, "robot-fast-braking-anchored": 3}
 """Per arm, bumped when that arm's computation changes, so that its stored results alone are
 redone (1 when not named)."""
 TAUGHT_ARMS = ("robot-fast-taught", "robot-fast-forward-taught", "robot-fast-reacting-taught",
