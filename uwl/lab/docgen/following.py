@@ -396,9 +396,9 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         f"- **The learner.** On the ideal plant it holds the top step for "
         f"{ideal['late_walks_top_share']['median']:.0%} of the late walks' last steps; on "
         f"the fast robot {fast['late_walks_top_share']['median']:.0%} and within the "
-        f"thesis's limits {slow['late_walks_top_share']['median']:.0%}. Online learning "
-        "behind a walking person is not reached: see `docs/choices.md` for what was "
-        "measured and what the learner would need.")
+        f"thesis's limits {slow['late_walks_top_share']['median']:.0%}. This learner "
+        "does not learn behind a walking person; the two learners below do, the anchored "
+        "one the more (`docs/choices.md` has what was measured).")
     if realised and ft:
         lines.append(
             f"- **Crediting the realised move.** The fast robot's learner that stores the "
