@@ -10,16 +10,16 @@ teacher wants the state, from the same feedback the learner is given. Farther th
 there, ``h(o, goal - o)`` (the inverse of 8-5) shortened to within the step limit, from
 the origin ``o`` the plant's next step starts from (:meth:`uwl.plant.Plant.step_origin`:
 ``x`` itself unless the plant's own loop holds the last step's place); nearer, the
-learner's own control. The learner is given every step as it was
-made, so it learns from the anchored moves as from its own. A person who answers late
-judges an earlier move: the belief weighs the walk's last moves by the learner's
-``credit_weights`` (belief-5), as the learner credits them. Not in the thesis.
+learner's own control. The learner is given every step as it was made, so it learns from
+the anchored moves as from its own. A person who answers late judges an earlier move: the
+belief weighs the walk's last moves by the learner's ``credit_weights`` (belief-5), as the
+learner credits them. Not in the thesis.
 
 Measured (``docs/choices.md``): behind a walking person, where the robot's own loop makes
-most of the moves, it more than doubled the share of time at the wanted place, higher on all 20
-seeds; on the ideal plant it halved regret and raised strict success; with the simulated
-people of the teachers page, whose learner already succeeds, it did harm. Judge it on your
-own runs before relying on it.
+most of the moves, it more than doubled the share of time at the wanted place, higher on
+all 20 seeds; on the ideal plant it halved regret and raised strict success; with the
+simulated people of the teachers page, whose learner already succeeds, it did harm. Judge
+it on your own runs before relying on it.
 """
 
 from __future__ import annotations

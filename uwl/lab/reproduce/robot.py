@@ -582,9 +582,7 @@ def follow_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
         fmt = ARM_FORMATS.get(arm, 1)
         if (kept is None or len(kept.get("walks", ())) != budget.walks
                 or kept.get("format", 1) != fmt):
-            kept = follow_arm(arm, seed, budget, folder)
-            if fmt != 1:
-                kept = {**kept, "format": fmt}
+            kept = {**follow_arm(arm, seed, budget, folder), "format": fmt}
         result[arm] = kept
         write_json(path, result)
     return result
