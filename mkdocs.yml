@@ -106,4 +106,5 @@ nav:
       - Analysis (uwl.analysis): api/analysis.md
       - Baselines (uwl.baselines): api/baselines.md
       - Concrete plants (plants): api/plants.md
-      - The lab (uwl.lab): api/lab.md
+      - The command (uwl.cli): api/cli.md
+      - The lab (lab/): api/lab.md

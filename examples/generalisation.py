@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from uwl import LearnerConfig
-from uwl.lab.run import run_social
+from uwl.cli.run import run_social
 
 
 def random_preference(rng: np.random.Generator) -> str:

@@ -26,7 +26,7 @@ def one_run(cfg: dict[str, Any], seed: int, preference: str, walks: int
     import torch
 
     from uwl import LearnerConfig
-    from uwl.lab.run import run_social
+    from uwl.cli.run import run_social
 
     torch.set_num_threads(1)
     outcome = run_social(preference, walks=walks, seed=seed, config=LearnerConfig(**cfg),

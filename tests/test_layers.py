@@ -1,4 +1,5 @@
-"""The import contract: data and imports flow one way, core <- integrations <- plants <- lab.
+"""The import contract: data and imports flow one way,
+core <- integrations <- plants <- the command and the teaching page <- lab.
 
 Every ``import`` statement of every module under ``uwl/`` and ``plants/`` is read from its
 source, including those inside functions, so a lazy import cannot hide a reversed edge.
@@ -13,6 +14,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 INTEGRATIONS = ("uwl.models", "uwl.envs", "uwl.analysis", "uwl.baselines")
+APPS = ("uwl.cli", "uwl.teach", "uwl.__main__")
+"""The layer above the plants, in the package: the ``uwl`` command and the teaching page,
+which drive the built-in social scenario."""
 """The layer above the core: plants from models, the gymnasium adapter, measurements and
 baselines."""
 
@@ -25,7 +29,8 @@ def _module_name(path: Path) -> str:
 
 
 def _modules() -> dict[str, Path]:
-    return {_module_name(p): p for top in ("uwl", "plants") for p in (ROOT / top).rglob("*.py")}
+    return {_module_name(p): p for top in ("uwl", "plants", "lab")
+            for p in (ROOT / top).rglob("*.py")}
 
 
 MODULES = _modules()
@@ -67,8 +72,10 @@ GRAPH = {module: imports_of(module) for module in MODULES}
 
 
 def layer(module: str) -> int:
-    """0 core, 1 integrations, 2 plants, 3 lab."""
-    if module.startswith("uwl.lab"):
+    """0 core, 1 integrations, 2 plants, 3 the command and the teaching page, 4 lab."""
+    if module == "lab" or module.startswith("lab."):
+        return 4
+    if any(module == app or module.startswith(app + ".") for app in APPS):
         return 3
     if module.startswith("plants"):
         return 2
@@ -79,9 +86,10 @@ def layer(module: str) -> int:
 
 def test_the_graph_found_the_packages() -> None:
     # a contract checked on an empty graph would pass for nothing
-    assert {"uwl.learner", "uwl.lab.cli", "plants.social", "uwl.models.linear"} <= set(MODULES)
+    assert {"uwl.learner", "uwl.cli.commands", "plants.social", "uwl.models.linear",
+            "lab.reproduce.ch4"} <= set(MODULES)
     assert "uwl.plant" in GRAPH["plants.social"]
-    assert "plants.social" in GRAPH["uwl.lab.run"]
+    assert "plants.social" in GRAPH["uwl.cli.run"]
 
 
 @pytest.mark.parametrize("module", sorted(MODULES))
@@ -90,11 +98,20 @@ def test_imports_flow_one_way(module: str) -> None:
     assert not upward, f"{module} (layer {layer(module)}) imports a higher layer: {upward}"
 
 
-def test_nothing_outside_the_lab_imports_plants_and_plants_never_import_the_lab() -> None:
+def test_only_the_command_and_the_lab_import_plants_and_nothing_shipped_imports_the_lab(
+) -> None:
     bad = sorted((m, t) for m, targets in GRAPH.items() for t in targets
                  if (t.startswith("plants") and m.startswith("uwl") and layer(m) < 3)
-                 or (m.startswith("plants") and t.startswith("uwl.lab")))
+                 or (not m.startswith("lab") and layer(t) == 4))
     assert not bad
+
+
+def test_the_wheel_ships_the_package_and_the_plants_but_not_the_lab() -> None:
+    import tomllib
+
+    found = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"][
+        "packages"]["find"]["include"]
+    assert found == ["uwl*", "plants*"]
 
 
 def test_the_import_graph_has_no_cycle() -> None:
@@ -126,6 +143,6 @@ def test_the_import_graph_has_no_cycle() -> None:
 
 def test_a_reversed_edge_would_be_caught() -> None:
     assert layer("uwl.learner") < layer("uwl.models.linear") < layer("plants.social") \
-        < layer("uwl.lab.cli")
+        < layer("uwl.cli.commands")
     assert _resolve("uwl.plant.Plant") == "uwl.plant"
     assert _resolve("numpy.linalg") is None

@@ -1,4 +1,4 @@
-"""No test, example or notebook script imports a private name of uwl or plants.
+"""No test, example or notebook script imports a private name of uwl, plants or the lab.
 
 The tests, like a user, reach the library through its public names, so a private helper can
 change without breaking a test that was not about it; what a test needs is public.
@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-OURS = ("uwl", "plants")
+OURS = ("uwl", "plants", "lab")
 
 
 def private_imports(source: str) -> list[str]:

@@ -15,7 +15,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from uwl.lab.teach.session import (
+from uwl.learner import Learner
+from uwl.teach.session import (
     CHECKPOINT_NAME,
     LOG_NAME,
     TeachingSession,
@@ -23,7 +24,6 @@ from uwl.lab.teach.session import (
     replay,
     same_state,
 )
-from uwl.learner import Learner
 
 pytestmark = pytest.mark.docs
 pytest.importorskip("starlette", reason="the teaching page needs uwl's 'teach' extra")
@@ -46,8 +46,8 @@ def run_on(page: Any, steps: int) -> None:
 
 
 def test_a_person_teaches_in_the_browser(browser: Any, tmp_path: Path) -> None:
-    from uwl.lab.teach.app import Live
-    from uwl.lab.teach.serve import running
+    from uwl.teach.app import Live
+    from uwl.teach.serve import running
 
     session = TeachingSession(tmp_path / "session", reference="one-peak", walk_steps=40, seed=3)
     live = Live(session, pace=20.0)

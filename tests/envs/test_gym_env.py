@@ -9,9 +9,9 @@ from gymnasium.utils.env_checker import check_env
 
 import plants.envs  # noqa: F401 - registers the environments
 from plants.social import SocialPositioning
+from uwl.cli.parallel import map_seeds
 from uwl.envs import PlantEnv
 from uwl.errors import UwlInputError
-from uwl.lab.parallel import map_seeds
 
 
 @pytest.mark.parametrize("preference", ["one-peak", "corridor"])

@@ -10,6 +10,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from lab.compare.harness import describe, ratio
+from lab.compare.runs import (
+    QUICK,
+    Budget,
+    MethodRun,
+    as_walks,
+    load_or_run,
+    run_method,
+    run_path,
+)
 from plants.social import SocialPositioning
 from uwl.analysis.competence import (
     Walk,
@@ -20,20 +30,10 @@ from uwl.analysis.competence import (
     walks_to_competence,
     window_success,
 )
+from uwl.cli.commands import main
 from uwl.config import LearnerConfig
 from uwl.envs import PlantEnv
 from uwl.errors import UwlInputError
-from uwl.lab.cli import main
-from uwl.lab.compare.harness import describe, ratio
-from uwl.lab.compare.runs import (
-    QUICK,
-    Budget,
-    MethodRun,
-    as_walks,
-    load_or_run,
-    run_method,
-    run_path,
-)
 from uwl.learner import Learner
 from uwl.teacher import RewardTeacher
 from uwl.walk import WalkProtocol, draw_starts, run_walk, run_walks
@@ -219,7 +219,7 @@ def test_tamer_learns_the_one_peak_from_delta_r() -> None:
 
 
 def test_comparison_doc_quick(tmp_path: Path) -> None:
-    from uwl.lab.docgen.comparison import main as doc_main
+    from lab.docgen.comparison import main as doc_main
 
     docs = tmp_path / "docs"
     assert doc_main(["--quick", "--seeds", "1", "--sb3-seeds", "1", "--runs",
@@ -234,7 +234,7 @@ def test_comparison_doc_quick(tmp_path: Path) -> None:
 
 def test_compare_without_stable_baselines3(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
                                            ) -> None:
-    import uwl.lab.compare.harness as cmp
+    import lab.compare.harness as cmp
 
     monkeypatch.setattr(cmp, "sb3_available", lambda: False)
     result = cmp.compare("one-peak", [0], tmp_path, quick=True, figures=False,

@@ -1,4 +1,4 @@
-"""``python -m uwl.lab.docgen.comparison --reuse``: rows read back from an earlier JSON."""
+"""``python -m lab.docgen.comparison --reuse``: rows read back from an earlier JSON."""
 
 from __future__ import annotations
 
@@ -9,11 +9,11 @@ from typing import Any
 import numpy as np
 import pytest
 
-import uwl.lab.docgen.comparison as docgen
+import lab.docgen.comparison as docgen
+from lab.compare.figures import plot_learning_curves, stored_curves
+from lab.compare.runs import FULL, QUICK
+from lab.docgen.comparison import KEEP, PREFERENCES, main
 from uwl.errors import UwlInputError
-from uwl.lab.compare.figures import plot_learning_curves, stored_curves
-from uwl.lab.compare.runs import FULL, QUICK
-from uwl.lab.docgen.comparison import KEEP, PREFERENCES, main
 
 
 def _rows(seeds: list[int], walks: list[int | None], regret: float, compute: float
@@ -49,7 +49,7 @@ def _earlier(path: Path) -> dict[str, Any]:
             "oracle": _rows([0], [1], 3.5, 0.000321),
             "sac": _rows([0], [None], 88.0, 0.0123),
         }
-    data = {"generated_by": "python -m uwl.lab.docgen.comparison", "preferences": prefs,
+    data = {"generated_by": "python -m lab.docgen.comparison", "preferences": prefs,
             "bench_vs_sac": None,
             "ch4_rl": {"seeds": [0, 1], "slope_starts": 9, "max_steps": 1000, "walks": 2000,
                        "best_distance_by_convergence": 0, "figures": ["fig4-5_convergence.png"],

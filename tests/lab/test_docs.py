@@ -9,8 +9,8 @@ from typing import Any
 
 import pytest
 
+from uwl.cli.commands import main
 from uwl.config import LearnerConfig
-from uwl.lab.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 PAGE = ROOT / "docs" / "social-positioning.md"

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from uwl.lab.run import run_social
+from uwl.cli.run import run_social
 
 
 @pytest.mark.slow

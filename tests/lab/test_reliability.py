@@ -7,10 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from uwl import UwlInputError
-from uwl.lab.docgen.reliability import render
-from uwl.lab.reliability.kills import kill_loop
-from uwl.lab.reliability.soak import (
+from lab.docgen.reliability import render
+from lab.reliability.kills import kill_loop
+from lab.reliability.soak import (
     SETUPS,
     click_cells,
     clicked_moves,
@@ -18,6 +17,7 @@ from uwl.lab.reliability.soak import (
     soak_to_file,
     update_log_bytes,
 )
+from uwl import UwlInputError
 
 
 def test_every_kill_while_saving_leaves_a_loadable_checkpoint(tmp_path: Path) -> None:
@@ -118,7 +118,7 @@ def test_the_page_shows_the_measured_numbers() -> None:
 
 @pytest.mark.slow
 def test_the_quick_protocol_runs_end_to_end(tmp_path: Path) -> None:
-    from uwl.lab.reproduce import ReproduceOptions, reproduce
+    from lab.reproduce import ReproduceOptions, reproduce
 
     summary = reproduce("reliability", ReproduceOptions(seeds=1, out=tmp_path, quick=True,
                                                         jobs=2))

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from uwl.lab.cli import main
-from uwl.lab.reproduce import ReproduceOptions, reproduce
+from lab.reproduce import ReproduceOptions, reproduce
+from uwl.cli.commands import main
 
 
 def test_ch4_quick_writes_its_summary_and_figures(tmp_path: Path,

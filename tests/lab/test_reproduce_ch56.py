@@ -11,13 +11,13 @@ from typing import Any
 import numpy as np
 import pytest
 
+from lab.docgen.reproduction import write_page
+from lab.reproduce import QUICK_NOTE, ReproduceOptions, quick_labelled, reproduce
+from lab.reproduce.ch6 import walk_events
+from lab.reproduce.clicks import Route, SimulatedPerson
+from lab.reproduce.common import representative, spread
 from uwl import UwlInputError
-from uwl.lab.cli import main
-from uwl.lab.docgen.reproduction import write_page
-from uwl.lab.reproduce import QUICK_NOTE, ReproduceOptions, quick_labelled, reproduce
-from uwl.lab.reproduce.ch6 import walk_events
-from uwl.lab.reproduce.clicks import Route, SimulatedPerson
-from uwl.lab.reproduce.common import representative, spread
+from uwl.cli.commands import main
 
 
 def _run(name: str, out: Path, seeds: int = 1, jobs: int = 1, figures: bool = False
@@ -222,8 +222,8 @@ def test_the_simulated_person_is_a_public_person() -> None:
 
 
 def test_teachers_runs_every_method_with_every_person(tmp_path: Path) -> None:
-    from uwl.lab.docgen.teachers import page
-    from uwl.lab.reproduce.teachers import METHODS, PEOPLE, PREFERENCES
+    from lab.docgen.teachers import page
+    from lab.reproduce.teachers import METHODS, PEOPLE, PREFERENCES
 
     out = tmp_path / "teachers"
     summary = _run("teachers", out)
@@ -244,7 +244,7 @@ def test_teachers_runs_every_method_with_every_person(tmp_path: Path) -> None:
     assert text.count("- Person clicking on 5% of steps") == 2
     # each method is cached apart, under a key that holds its own settings: a rerun reads
     # every method back, and a change of uwl's configuration reruns uwl alone
-    from uwl.lab.reproduce.teachers import QUICK, method_settings, run_method
+    from lab.reproduce.teachers import QUICK, method_settings, run_method
 
     stored = (out / "seed-0" / "uwl" / "metrics.json").stat().st_mtime_ns
     again = run_method(0, "uwl", out, QUICK)
@@ -269,7 +269,7 @@ def test_quick_labels_only_summaries_with_verdicts() -> None:
 
 
 def test_teachers_page_bounds_the_ratio_of_a_method_that_never_got_there() -> None:
-    from uwl.lab.docgen.teachers import ratio_text
+    from lab.docgen.teachers import ratio_text
 
     assert ratio_text("tamer", 26.0, None, "walks", 40) == (
         "tamer did not become competent on the median seed (uwl: 26 walks; it needs more "
@@ -280,7 +280,7 @@ def test_teachers_page_bounds_the_ratio_of_a_method_that_never_got_there() -> No
 
 
 def test_teachersclicks_ratio_text_is_judged_on_the_median_seed() -> None:
-    from uwl.lab.docgen.teachers import clicks_ratio_text
+    from lab.docgen.teachers import clicks_ratio_text
 
     uwl = {"clicks_to_competence": {"median": 20.0}}
     # TAMER competent on 2 of 20 seeds: its median seed never got there, the 2 are named apart

@@ -8,11 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from plants.cart_pole import CartPole
-from uwl import check_controller
-from uwl.lab.docgen.pole import compact, main, render, write_report
-from uwl.lab.reproduce import ReproduceOptions, reproduce
-from uwl.lab.reproduce.ch8_pole import (
+from lab.docgen.pole import compact, main, render, write_report
+from lab.reproduce import ReproduceOptions, reproduce
+from lab.reproduce.ch8_pole import (
     OneStepGreedy,
     ZeroForce,
     cached_summary,
@@ -28,6 +26,8 @@ from uwl.lab.reproduce.ch8_pole import (
     sac_progress,
     uwl_runs,
 )
+from plants.cart_pole import CartPole
+from uwl import check_controller
 
 
 def test_quick_protocol_writes_its_summary_and_report(tmp_path: Path) -> None:

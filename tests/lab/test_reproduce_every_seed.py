@@ -5,9 +5,9 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from uwl.lab.docgen.every_seed import page, write_page
-from uwl.lab.reproduce import ReproduceOptions
-from uwl.lab.reproduce.every_seed import QUICK, RUNS, preference, run
+from lab.docgen.every_seed import page, write_page
+from lab.reproduce import ReproduceOptions
+from lab.reproduce.every_seed import QUICK, RUNS, preference, run
 
 
 def test_the_protocol_reports_every_run_and_the_page_every_target(tmp_path: Path) -> None:
@@ -48,7 +48,7 @@ def test_the_random_preferences_are_the_same_for_the_same_seed() -> None:
 
 
 def test_the_page_says_plainly_whether_the_reactive_thread_helps() -> None:
-    from uwl.lab.docgen.every_seed import reactive_verdict
+    from lab.docgen.every_seed import reactive_verdict
 
     def table(ar: float, a: float) -> dict[str, dict[str, dict[str, float]]]:
         return {f"{k}/{s}": {"regret": {"ratio": v}} for k in

@@ -9,11 +9,11 @@ from pathlib import Path
 
 import pytest
 
-from uwl.lab.cli import main as cli
-from uwl.lab.docgen.passing import TARGETS, verdicts
-from uwl.lab.docgen.passing import main as write_page
-from uwl.lab.reproduce import ReproduceOptions, reproduce
-from uwl.lab.reproduce import passing as protocol
+from lab.docgen.passing import TARGETS, verdicts
+from lab.docgen.passing import main as write_page
+from lab.reproduce import ReproduceOptions, reproduce
+from lab.reproduce import passing as protocol
+from uwl.cli.commands import main as cli
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +65,7 @@ def _verdicts_of(summary: dict) -> list[dict]:
     # only the targets this partial summary can answer
     keep = [t for t in TARGETS if t.plant == "ideal" and t.relative_to is None
             and t.key == "success_rate"]
-    import uwl.lab.docgen.passing as page
+    import lab.docgen.passing as page
     old = page.TARGETS
     page.TARGETS = tuple(keep)
     try:

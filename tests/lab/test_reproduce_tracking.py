@@ -7,11 +7,11 @@ from pathlib import Path
 
 import pytest
 
+from lab.docgen.set_points import main, write_report
+from lab.reproduce import ReproduceOptions, reproduce
+from lab.reproduce.tracking import advantage_config, cached_summary, reuse_records
+from lab.reproduce.tracking import main as measure
 from uwl import UwlInputError
-from uwl.lab.docgen.set_points import main, write_report
-from uwl.lab.reproduce import ReproduceOptions, reproduce
-from uwl.lab.reproduce.tracking import advantage_config, cached_summary, reuse_records
-from uwl.lab.reproduce.tracking import main as measure
 
 
 def test_quick_protocol_writes_its_summary_and_page(tmp_path: Path) -> None:

@@ -9,11 +9,11 @@ import pytest
 
 pytest.importorskip("stable_baselines3")
 
+from lab.sb3 import train_sb3
 from plants.social import SocialPositioning
+from uwl.cli.commands import main
 from uwl.envs import PlantEnv
 from uwl.errors import UwlInputError
-from uwl.lab.cli import main
-from uwl.lab.sb3 import train_sb3
 from uwl.walk import draw_starts
 
 

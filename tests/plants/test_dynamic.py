@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from lab.reproduce.tracking import advantage_config, competence
 from plants.dynamic import LQR_R, SET_POINTS, TIME_STEP, dc_motor, mass_spring_damper
 from uwl import Learner, RewardTeacher, WalkProtocol, check_plant, run_walks
-from uwl.lab.reproduce.tracking import advantage_config, competence
 from uwl.models.lqr import lqr_controller
 
 

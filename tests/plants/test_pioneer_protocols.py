@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uwl.lab.docgen.following import main as write_page
-from uwl.lab.reproduce import ReproduceOptions, reproduce
+from lab.docgen.following import main as write_page
+from lab.reproduce import ReproduceOptions, reproduce
 
 
 @pytest.fixture(scope="module")
@@ -43,7 +43,7 @@ def test_follow_walking_compares_the_arms(runs: Path) -> None:
 
 
 def test_the_realised_arms_credit_the_realised_move() -> None:
-    from uwl.lab.reproduce.robot import REALISED_TARGET_LIMIT, arm_config
+    from lab.reproduce.robot import REALISED_TARGET_LIMIT, arm_config
 
     for arm in ("ideal-realised", "robot-fast-realised"):
         cfg = arm_config(arm)
@@ -63,8 +63,8 @@ def test_the_page_is_generated(runs: Path, tmp_path: Path) -> None:
 def test_the_braking_arms_stop_for_a_person_who_brakes(runs: Path) -> None:
     import json
 
+    from lab.reproduce.robot import BRAKING_PERSON_DECEL, follow_plant
     from plants.pioneer.loop import EmergencyStop
-    from uwl.lab.reproduce.robot import BRAKING_PERSON_DECEL, follow_plant
 
     s = json.loads((runs / "follow-walking" / "summary.json").read_text())
     assert {"robot-fast-braking-taught", "robot-fast-braking-realised"} <= set(s)
@@ -82,7 +82,7 @@ def test_an_arm_whose_computation_changed_is_redone_alone(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     import json
 
-    from uwl.lab.reproduce import robot
+    from lab.reproduce import robot
 
     budget = robot.QUICK
     ran: list[str] = []

@@ -1,4 +1,4 @@
-"""Fuzzing of the public entry points (:mod:`uwl.lab.reliability.fuzz`): every generated
+"""Fuzzing of the public entry points (:mod:`lab.reliability.fuzz`): every generated
 call is accepted or refused with one :class:`uwl.UwlInputError`, a refused one leaving its
 object as it was. The default suite tries a few hundred calls; the slow run over 10,000."""
 
@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
+from lab.reliability.fuzz import TARGETS, run_target
 from uwl import UwlInputError
-from uwl.lab.reliability.fuzz import TARGETS, run_target
 
 FAST_CASES = 60
 SLOW_CASES = 1500  # x 7 targets: 10,500 calls
