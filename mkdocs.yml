@@ -85,6 +85,7 @@ nav:
       - Gymnasium and SB3: examples/gymnasium_sb3.ipynb
   - Concepts:
       - The method: concepts/method.md
+      - Parts and recipes: concepts/parts.md
       - Measurements and figures: concepts/measurements.md
       - Choices where the thesis is silent: choices.md
       - Social positioning: social-positioning.md

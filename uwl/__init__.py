@@ -23,6 +23,7 @@ from uwl.people import (
     reward_progress,
 )
 from uwl.plant import Plant, PlantCheck, check_plant
+from uwl.recipes import Recipe, recipe
 from uwl.rewards import GoalReward, LyapunovReward, lyapunov_reward, quantise
 from uwl.teacher import ClickTeacher, Delayed, Noisy, RewardTeacher, Sparse, Teacher
 from uwl.walk import (
@@ -43,9 +44,10 @@ __all__ = [
     "ClickTeacher", "Controller", "ControllerCheck", "Delayed", "GoalAnchor", "GoalBelief",
     "GoalReward", "Judge", "Late",
     "Learner", "LearnerConfig", "LyapunovReward", "Noisy", "Person", "Plant", "PlantCheck",
-    "ReactionDelay", "Record", "RewardTeacher", "Sparse", "Step", "StepMeasurement", "Teacher",
+    "ReactionDelay", "Recipe", "Record", "RewardTeacher", "Sparse", "Step", "StepMeasurement",
+    "Teacher",
     "TrainingMemory", "Update", "UwlInputError", "WalkProtocol", "WalkResult", "__version__",
     "check_controller", "check_plant", "distance_to", "draw_start", "draw_starts",
-    "goal_progress", "held_top", "lyapunov_reward", "make_person", "quantise",
+    "goal_progress", "held_top", "lyapunov_reward", "make_person", "quantise", "recipe",
     "reward_progress", "run_walk", "run_walks", "success_rate",
 ]

@@ -32,8 +32,10 @@ from uwl.lookahead import plan
 from uwl.measurements import StepMeasurement
 from uwl.memory import Move, TrainingMemory, Update
 from uwl.network import AxisNetworks
+from uwl.parts import choose, refuse_unmet
 from uwl.plant import Plant
 from uwl.probing import Prober, below_best
+from uwl.recipes import Recipe, for_teacher, recipe
 from uwl.scaling import InputScaling
 from uwl.selection import ContinuousSelection
 from uwl.teacher import Teacher
@@ -56,20 +58,46 @@ class Learner:
         The plant it controls; its box scales the inputs, its limits K the outputs, and
         its ``h`` (if any) turns bad moves into targets (8-7).
     config
-        How it learns; System A, R or A-R is ``config.system``.
+        How it learns: a configuration, whose parts are checked against what the plant and
+        the teacher declare (:func:`uwl.parts.refuse_unmet`); or the name of a recipe
+        (:mod:`uwl.recipes`); or ``None``, and the learner picks the recipe that fits the
+        teacher (:func:`uwl.recipes.for_teacher`). System A, R or A-R is
+        ``config.system``.
     seed
         Seeds the initial weights: the same seed gives the same numbers.
     resolution
         Memory cells per state axis; defaults to the plant's ``memory_resolution``
         attribute, else 60 (the thesis's 60 x 60 grid).
+    teacher
+        The teacher it will be taught by, if known: a reward (``binary`` false) or clicks,
+        with the comment rate and delay a person declares. It is read here, not kept; the
+        caller still passes the feedback to :meth:`observe`.
+
+    Raises
+    ------
+    UwlInputError
+        If a configuration asks for a part the plant cannot serve, reads the feedback
+        otherwise than the teacher gives it, or names an unknown recipe.
     """
 
-    def __init__(self, plant: Plant, config: LearnerConfig | None = None, seed: int = 0,
-                 resolution: ArrayLike | None = None):
+    def __init__(self, plant: Plant, config: LearnerConfig | str | None = None, seed: int = 0,
+                 resolution: ArrayLike | None = None, *, teacher: Teacher | None = None):
         self.plant = plant
-        self.config = config if config is not None else LearnerConfig()
+        self.recipe: Recipe | None = None
+        """The recipe the configuration came from; ``None`` for a configuration given."""
+        if isinstance(config, LearnerConfig):
+            refuse_unmet(config, plant, teacher)
+            self.config = config
+        else:
+            self.recipe = for_teacher(teacher) if config is None else recipe(config)
+            self.config = self.recipe.config(plant=plant, teacher=teacher)
+        self.teacher_kind = _teacher_kind(teacher, self.config)
+        """What the learner was told of its teacher, in words (:meth:`describe`)."""
         self.seed = int(seed)
         cfg = self.config
+        self.choices = choose(cfg, plant)
+        """Which parts run, and why (:mod:`uwl.parts`)."""
+        on = {c.part.name: c.on for c in self.choices}
         if resolution is None:
             resolution = getattr(plant, "memory_resolution", 60)
         self.scaling = InputScaling(plant.state_low, plant.state_high, cfg.input_range)
@@ -100,19 +128,17 @@ class Learner:
         """The reactive window: the last c + 1 steps' states, oldest first (6-1)."""
         self.path: deque[tuple[Move, float]] = deque(maxlen=cfg.hindsight)
         """The walk's last moves with their ΔR, oldest first, for ``hindsight``."""
-        self._use_h = plant.has_inverse and cfg.secondary_rule
-        self._reverse = not plant.has_inverse and cfg.secondary_rule and cfg.reverse_undo
-        # doubt asks h for the control that keeps a state: without h a target stays
-        self._doubt = cfg.penalty_doubt and plant.has_inverse
-        # hindsight moves the state straight to a state seen steps later: only a plant with
-        # a control for every state axis can be asked that (not a second-order one)
-        self._hindsight_on = plant.has_inverse and plant.m >= plant.n and cfg.hindsight > 0
-        self._wall_probe = cfg.wall_probe and cfg.exploration > 0
-        self._hold = plant.has_inverse and cfg.hold_best
+        # what each part needs of the plant decides whether it runs (uwl.parts)
+        self._use_h = on["undo by h"]
+        self._reverse = on["reverse undo"]
+        self._doubt = on["doubt"]
+        self._hindsight_on = on["hindsight"]
+        self._wall_probe = on["wall probes"]
+        self._hold = on["hold"]
         # the walk's reward level is followed for the hold and for loss probes
-        self._track = self._hold or (cfg.loss_probe and cfg.exploration > 0)
-        # without h there is no realised control to find: y is credited (credit_move)
-        self._realised = plant.has_inverse and cfg.credit_move == "realised"
+        self._track = self._hold or on["loss probes"]
+        self._realised = on["realised move"]
+        self._band = on["still band"]
         self.level = 0.0
         """The walk's reward so far, ``R(x) - R(x_0)``, summed from its ΔR (``hold_best``)."""
         self.best = 0.0
@@ -137,7 +163,7 @@ class Learner:
         self._acted: tuple[bytes, FloatArray, tuple[int, ...] | None] | None = None
         # the plan act() made (lookahead): the state's bytes, the plan, the field's control
         self._planned: tuple[bytes, FloatArray, FloatArray] | None = None
-        self._plans = plant.has_inverse and plant.m >= plant.n and cfg.lookahead > 0
+        self._plans = on["lookahead"]
         self._plan_limit = cfg.target_limit * np.asarray(plant.control_limit, dtype=np.float64)
 
     # -- the two verbs --------------------------------------------------------------------------
@@ -200,9 +226,9 @@ class Learner:
         """``y``, or ``h(x, 0)`` where its move by ``g`` is inside the ``still_band`` and the
         state's cell holds a target (elsewhere the field is the networks' extrapolation,
         and a robot kept still there would go unjudged)."""
-        band = self.config.still_band
-        if band <= 0 or not self.plant.has_inverse:
+        if not self._band:
             return y
+        band = self.config.still_band
         move = as_vector("g(y, x)", self.plant.g(y, x), self.plant.n)
         if (np.all(np.abs(move) < band * self.memory.width)
                 and self.memory.target(self.memory.cell(x)) is not None):
@@ -633,6 +659,44 @@ class Learner:
         """
         return checkpoint.clone_learner(self, type(self), config, plant)
 
+    def describe(self) -> str:
+        """What the learner picked and why, in words: the plant and teacher it was told
+        of, the recipe, and every part (:mod:`uwl.parts`) with whether it runs.
+
+        Returns
+        -------
+        str
+            Several lines, one per part.
+        """
+        plant = self.plant
+        has = "with" if plant.has_inverse else "without"
+        lines = [repr(self),
+                 f"plant: {type(plant).__name__}, n={plant.n} states, m={plant.m} controls, "
+                 f"{has} an inverse model h, dt={plant.dt:g} s",
+                 f"teacher: {self.teacher_kind}",
+                 "recipe: " + (self.recipe.describe() if self.recipe is not None
+                               else "none, a configuration given"),
+                 "parts:"]
+        lines += ["  " + c.line() for c in self.choices if c.why != "not asked for"]
+        quiet = [c.part.name for c in self.choices if c.why == "not asked for"]
+        if quiet:
+            lines.append("  not asked for: " + ", ".join(quiet))
+        return "\n".join(lines)
+
     def __repr__(self) -> str:
         return (f"Learner(plant={type(self.plant).__name__}, system={self.config.system!r}, "
                 f"seed={self.seed}, step={self.step}, patterns={len(self.memory)})")
+
+
+def _teacher_kind(teacher: Teacher | None, cfg: LearnerConfig) -> str:
+    """The teacher as the learner was told of it, in words."""
+    if teacher is None:
+        return ("clicks (binary_feedback), no teacher declared" if cfg.binary_feedback
+                else "a reward (no teacher declared)")
+    name = type(teacher).__name__
+    if not teacher.binary:
+        return f"{name}, a graded reward on {teacher.comment_rate:.0%} of steps"
+    delay = teacher.delay
+    late = ("on time" if delay is None
+            else f"{delay.low_s:g}-{delay.high_s:g} s late")
+    return f"{name}, clicks on {teacher.comment_rate:.0%} of steps, {late}"

@@ -466,6 +466,7 @@ class Late(TeacherWrapper):
     def __init__(self, teacher: Teacher, delay: ReactionDelay, dt: float, seed: int = 0):
         super().__init__(teacher)
         self.delay = delay
+        self._delay = delay  # typed as the person's delay, for its draws
         self.dt = as_number("dt (s)", dt, 0.0, low_open=True)
         self.rng = np.random.default_rng(as_seed("seed", seed))
         self._t = 0
@@ -519,7 +520,7 @@ class Late(TeacherWrapper):
         signal = self.teacher.feedback(x, x_next)
         t = self._t
         if signal != 0.0:
-            self._due.append((t + self.delay.steps(self.dt, self.rng), t, signal))
+            self._due.append((t + self._delay.steps(self.dt, self.rng), t, signal))
         self._t = t + 1
         ready = [d for d in self._due if d[0] <= t]
         if not ready:

@@ -58,7 +58,11 @@ class Plant(ABC):
     """
 
     has_inverse: bool = True
-    """Whether :meth:`h` is available; ``False`` restricts the learner to rule 8-6."""
+    """Whether :meth:`h` is available; ``False`` restricts the learner to rule 8-6 and the
+    parts that do not need ``h`` (:mod:`uwl.parts`)."""
+    dt: float = 1.0
+    """The time step in seconds: one call of :meth:`step`. The learner reads it to turn a
+    person's reaction delay into steps (:func:`uwl.recipes.credit_of`)."""
     reward_top: float = 1.0
     """The top reward step: a state with this reward is at the goal."""
     state_labels: tuple[str, ...] | None = None

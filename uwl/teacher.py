@@ -16,7 +16,7 @@ import math
 from abc import ABC, abstractmethod
 from collections import deque
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -26,11 +26,37 @@ from uwl.errors import UwlInputError
 RewardFunction = Callable[[FloatArray], float]
 
 
+class DelayDistribution(Protocol):
+    """How late a teacher's answers come, as a teacher declares it
+    (:class:`uwl.people.ReactionDelay` is one)."""
+
+    @property
+    def low_s(self) -> float:
+        """The shortest delay (s)."""
+        ...
+
+    @property
+    def high_s(self) -> float:
+        """The longest delay (s)."""
+        ...
+
+    def weights(self, dt: float) -> FloatArray:
+        """The chance of each delay in whole steps of ``dt`` seconds, from 0."""
+        ...
+
+
 class Teacher(ABC):
     """Abstract base: ``feedback(x, x_next)`` gives ΔR for the move from ``x`` to ``x_next``."""
 
     binary: bool = False
     """Whether the feedback is clicks in {-1, 0, 1} (rules 6-3, 6-4) rather than graded."""
+    comment_rate: float = 1.0
+    """The share of steps the teacher answers on: 1 for a reward, a few percent for a
+    person. The learner reads it to choose its recipe (:func:`uwl.recipes.for_teacher`)."""
+    delay: DelayDistribution | None = None
+    """How late the teacher's answers come, where it says: a person's reaction delay
+    (:class:`uwl.people.ReactionDelay`). ``None``: each answer is about the move it is
+    heard on. The learner credits clicks over it (:func:`uwl.recipes.credit_of`)."""
 
     @abstractmethod
     def feedback(self, x: FloatArray, x_next: FloatArray) -> float:
@@ -221,13 +247,16 @@ class TeacherWrapper(Teacher):
     Parameters
     ----------
     teacher
-        The teacher wrapped; the wrapper takes over its :attr:`~Teacher.binary` and passes
+        The teacher wrapped; the wrapper takes over its :attr:`~Teacher.binary`,
+        :attr:`~Teacher.comment_rate` and :attr:`~Teacher.delay`, and passes
         :meth:`~Teacher.begin_walk` on to it.
     """
 
     def __init__(self, teacher: Teacher):
         self.teacher = teacher
         self.binary = teacher.binary
+        self.comment_rate = teacher.comment_rate
+        self.delay = teacher.delay
 
     def begin_walk(self) -> None:
         self.teacher.begin_walk()
@@ -290,7 +319,8 @@ class Sparse(TeacherWrapper):
     Parameters
     ----------
     teacher
-        The teacher whose answers are thinned; its :attr:`~Teacher.binary` is kept.
+        The teacher whose answers are thinned; its :attr:`~Teacher.binary` is kept and
+        its :attr:`~Teacher.comment_rate` multiplied by ``rate``.
     rate
         The probability in [0, 1] that a step's answer is passed on.
     seed
@@ -305,6 +335,7 @@ class Sparse(TeacherWrapper):
     def __init__(self, teacher: Teacher, rate: float, seed: int = 0):
         super().__init__(teacher)
         self.rate = _fraction("rate", rate)
+        self.comment_rate = teacher.comment_rate * self.rate
         self.rng = np.random.default_rng(as_seed("seed", seed))
 
     def _own_state(self) -> dict[str, Any]:

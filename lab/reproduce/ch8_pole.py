@@ -50,6 +50,7 @@ from uwl.config import LearnerConfig
 from uwl.controller import Controller, checked_step
 from uwl.errors import UwlInputError
 from uwl.plant import Plant
+from uwl.recipes import POLE_DITHER, recipe
 from uwl.rewards import LyapunovReward, RewardFunction, lyapunov_reward
 from uwl.teacher import RewardTeacher
 from uwl.walk import Step, run_walk
@@ -92,7 +93,7 @@ LYAPUNOV_SCALE = 10.0
 """s of the Lyapunov reward ``exp(-xᵀPx / s)``: chosen on seeds 0 and 1 among 1, 10, 30,
 100 and 1000 (seeds 2-9 held out). V is 0.54 on average over the starts and 25 at the fall
 angle alone, so the reward is graded over the whole region the pole lives in."""
-DITHER = 0.2
+DITHER = POLE_DITHER
 """The dither, a share of K, of the runs with foresight: chosen on seeds 0 and 1 among
 0.05, 0.1 and 0.2."""
 CEILING = 0.8
@@ -119,8 +120,8 @@ class UwlRun:
 
 def foresight_runs() -> list[UwlRun]:
     """The runs with a reward with foresight, and each part taken away on its own."""
-    base = LearnerConfig()
-    adv = replace(base, selection="advantage", dither=DITHER)
+    base = recipe("default").config()
+    adv = recipe("foresight").config()
     return [
         UwlRun("AR-adv", "uwl A-R, advantage rule + dither, Lyapunov reward", adv,
                "lyapunov"),
@@ -172,8 +173,8 @@ def foresight_reward(variant: int = 3, scale: float = LYAPUNOV_SCALE) -> Lyapuno
 
 def uwl_runs() -> list[UwlRun]:
     """The uwl configurations, in the order the report lists them."""
-    base = LearnerConfig()
-    faithful = LearnerConfig.faithful("AR")
+    base = recipe("default").config()
+    faithful = recipe("thesis").config()
     return [
         UwlRun("A", "uwl A, rules 8-6 + 8-7", replace(base, system="A")),
         UwlRun("A-no-8-7", "uwl A, rule 8-6 alone", replace(base, system="A",

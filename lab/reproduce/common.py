@@ -25,6 +25,7 @@ from uwl.cli.parallel import map_seeds
 from uwl.config import LearnerConfig, System
 from uwl.errors import UwlInputError
 from uwl.progress import progress
+from uwl.recipes import recipe
 from uwl.walk import WalkProtocol, WalkResult
 
 Variant = Literal["thesis", "uwl"]
@@ -61,13 +62,11 @@ class LabBudget(WalkProtocol):
 
 
 def learner_config(variant: Variant, system: System, binary: bool = False) -> LearnerConfig:
-    """The learner for a variant: the thesis's method as written or uwl's default."""
+    """The learner for a variant: the recipe ``thesis`` (the method as written) or
+    ``default`` (:mod:`uwl.recipes`), reading clicks where ``binary``."""
     if variant not in VARIANTS:
         raise UwlInputError(f"variant must be one of {', '.join(VARIANTS)}, got {variant!r}")
-    if variant == "thesis":
-        cfg = LearnerConfig.faithful(system)
-    else:
-        cfg = LearnerConfig(system=system)
+    cfg = recipe("thesis" if variant == "thesis" else "default").config(system)
     return replace(cfg, binary_feedback=True) if binary else cfg
 
 

@@ -37,7 +37,7 @@ default's probes of 0.3 K after ten quiet steps.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -62,10 +62,10 @@ from plants.passing.robot import PioneerPassing
 from plants.passing.rule import FixedOffsetRule
 from plants.passing.teacher import OwnMoveTeacher, own_move_progress
 from plants.pioneer.teacher import SeesTheRobot
-from uwl.config import LearnerConfig
 from uwl.controller import Controller
 from uwl.learner import Learner
 from uwl.people import make_person
+from uwl.recipes import recipe
 from uwl.teacher import Teacher, TeacherWrapper
 from uwl.walk import run_walk
 
@@ -73,9 +73,10 @@ PLANTS = ("ideal", "robot")
 METHODS = ("uwl-shared", "uwl-per-person", "uwl-default", "rule", "oracle", "sac")
 COMMENT_RATE = 0.5
 WRONG = 0.1
-LEARNER = replace(LearnerConfig.without_hindsight(), exploration=1.0, exploration_after=2)
-"""The learner of every uwl arm but ``uwl-default`` (see the module)."""
-DEFAULT = LearnerConfig.without_hindsight()
+LEARNER = recipe("passing").config()
+"""The learner of every uwl arm but ``uwl-default``: the recipe ``passing``
+(:mod:`uwl.recipes`; see the module)."""
+DEFAULT = recipe("without_hindsight").config()
 """The learner of ``uwl-default``: uwl's default without hindsight, the base the arms were
 chosen on."""
 

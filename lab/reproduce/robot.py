@@ -80,6 +80,7 @@ from uwl.checks import FloatArray
 from uwl.config import LearnerConfig
 from uwl.controller import Controller
 from uwl.learner import Learner
+from uwl.recipes import ROBOT_LOOKAHEAD, ROBOT_TARGET_LIMIT, recipe
 from uwl.teacher import RewardTeacher, Teacher
 from uwl.walk import WalkProtocol, draw_starts, held_top, run_walk, run_walks
 
@@ -204,7 +205,7 @@ def _replay(learner: Learner, backward: bool, seed: int, steps: int, start: tupl
     return plant, rewards
 
 
-PRE_LEARNERS = {"": LearnerConfig.without_hindsight(), "default-": LearnerConfig()}
+PRE_LEARNERS = {"": recipe("without_hindsight").config(), "default-": recipe("default").config()}
 """The learners ``ch7-pre-learnt`` teaches on the ideal plant and replays, by the prefix of
 their replays' names: uwl's default without hindsight (the base the robot's arms were
 chosen on; the figures are its replays) and uwl's default."""
@@ -290,10 +291,10 @@ anchored to a belief of the wanted place (:class:`uwl.anchor.GoalAnchor`, radius
 :data:`ANCHOR_RADIUS`), the robot also with the braking stop. (The fast one forwards only
 and both behind a reacting person learnt as little as these on seeds 0 and 1; they run as
 taught arms, which cost a fifth.)"""
-REALISED_TARGET_LIMIT = 0.2
+REALISED_TARGET_LIMIT = ROBOT_TARGET_LIMIT
 """``target_limit`` of the ``-realised`` arm: targets of at most 100 mm per step (chosen on
 seeds 100-104 among 1, 0.5, 0.3, 0.2 and 0.1; ``docs/choices.md``)."""
-REALISED_LOOKAHEAD = 5
+REALISED_LOOKAHEAD = ROBOT_LOOKAHEAD
 """``lookahead`` of the ``-realised`` arm: it acts on where its field leads in 5 steps, within
 the target limit (chosen on seeds 100-103 among 3, 5, 10 and 20; ``docs/choices.md``)."""
 ANCHOR_RADIUS = 3.0
@@ -437,9 +438,8 @@ def arm_config(arm: str) -> LearnerConfig:
         ``-realised`` one (:func:`follow_arm` anchors it).
     """
     if arm.endswith(("-realised", "-anchored")):
-        return replace(LearnerConfig.without_hindsight(), credit_move="realised",
-                       target_limit=REALISED_TARGET_LIMIT, lookahead=REALISED_LOOKAHEAD)
-    return LearnerConfig.without_hindsight()
+        return recipe("robot").config()
+    return recipe("without_hindsight").config()
 
 
 def _person(plant: SocialPositioning, seed: int) -> Teacher:

@@ -60,6 +60,7 @@ from uwl.config import LearnerConfig
 from uwl.controller import Controller
 from uwl.learner import Learner
 from uwl.people import Kind, Person, ReactionDelay, distance_to, goal_progress, make_person
+from uwl.recipes import recipe
 from uwl.teacher import Teacher
 from uwl.walk import WalkProtocol, run_walks
 
@@ -149,9 +150,9 @@ def learner_config(method: str, plant: SocialPositioning, setting: PersonSetting
     ``uwl-thesis`` the thesis's rules 6-3 and 6-4."""
     delay = setting.delay()
     if method == "uwl-thesis":
-        return replace(LearnerConfig.without_hindsight(), binary_feedback=True)
+        return replace(recipe("without_hindsight").config(), binary_feedback=True)
     credit = (1.0,) if delay is None else tuple(delay.weights(plant.dt).tolist())
-    return LearnerConfig.for_people(credit)
+    return replace(recipe("people").config(plant=plant), credit_weights=credit)
 
 
 def controller(method: str, plant: SocialPositioning, setting: PersonSetting, seed: int

@@ -33,6 +33,7 @@ from uwl.cli.parallel import map_seeds
 from uwl.config import LearnerConfig
 from uwl.controller import Controller
 from uwl.errors import UwlInputError
+from uwl.recipes import SET_POINT_CEILING, recipe
 from uwl.teacher import RewardTeacher
 from uwl.walk import WalkProtocol, run_walks
 
@@ -61,7 +62,7 @@ QUICK_WALKS = 3
 QUICK_STEPS = 30
 
 
-CEILING = 0.8
+CEILING = SET_POINT_CEILING
 """The advantage rule's ceiling, a share of K: the speed hindsight's targets keep for the
 same reason (:data:`uwl.learner.HINDSIGHT_SPEED`), chosen against 0.6 and 1 (none) on
 the pendulum's seeds :data:`CEILING_SEEDS`, none of them reported."""
@@ -70,12 +71,11 @@ CEILING_SEEDS = tuple(range(10, 18))
 
 
 def advantage_config() -> LearnerConfig:
-    """uwl's configuration for set points: the advantage rule with its targets kept within
-    0.8 K, dither of 0.2 K after a step whose reward fell, probes of the whole K where the
-    plant is pinned at a wall."""
-    return replace(LearnerConfig(), selection="advantage",
-                   advantage_ceiling=CEILING, dither=0.2, dither_when="falling",
-                   exploration=1.0)
+    """uwl's configuration for set points: the recipe ``set_points``
+    (:mod:`uwl.recipes`), the advantage rule with its targets kept within 0.8 K, dither of
+    0.2 K after a step whose reward fell, probes of the whole K where the plant is pinned
+    at a wall."""
+    return recipe("set_points").config()
 
 
 def competence(successes: list[bool], run: int = RUN) -> int | None:

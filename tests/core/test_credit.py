@@ -232,16 +232,10 @@ def test_a_penalty_that_spends_a_cells_credit_makes_it_keep_the_state() -> None:
     assert learner.memory.target(cell_b).tolist() == [0.0, 60.0]
 
 
-def test_without_h_a_spent_cell_keeps_its_target() -> None:
-    learner = doubting(inverse=False)
-    a, b, c = np.array([0.0, 0.0]), np.array([100.0, 0.0]), np.array([200.0, 0.0])
-    y = np.array([100.0, 0.0])
-    learner.observe(a, y, b, 0.0)
-    learner.observe(b, y, c, 1.0)
-    m = learner.observe(c, -y, b, -1.0)
-    assert m.updates == ()
-    assert learner.memory.evidence(learner.memory.cell(b)) == 0.0
-    assert learner.memory.target(learner.memory.cell(b)).tolist() == [100.0, 0.0]
+def test_without_h_doubt_is_refused_by_name() -> None:
+    # doubt keeps the state by h(x, 0): asked for on a plant without h, it is refused
+    with pytest.raises(UwlInputError, match=r"doubt \(penalty_doubt=True\).*inverse model h"):
+        doubting(inverse=False)
 
 
 def test_doubt_writes_only_a_spent_cell() -> None:

@@ -92,8 +92,10 @@ def test_the_realised_control_is_clipped_to_k() -> None:
     assert stored(Doubler(), np.array([1400.0, -1200.0])) == pytest.approx([500.0, -500.0])
 
 
-def test_a_plant_without_h_credits_y() -> None:
-    assert stored(Blind(), np.array([150.0, 40.0])) == pytest.approx([100.0, 0.0])
+def test_a_plant_without_h_refuses_the_realised_move() -> None:
+    # the realised control is found by h: without it the part is refused by name
+    with pytest.raises(UwlInputError, match=r"realised move.*Blind.has_inverse is False"):
+        stored(Blind(), np.array([150.0, 40.0]))
 
 
 def test_a_rewarding_click_stores_the_realised_move() -> None:

@@ -123,10 +123,9 @@ def test_the_plan_is_the_limit_of_the_targets() -> None:
         assert np.all(np.abs(learner.act(np.array(x))) <= 50.0 + 1e-9)
 
 
-def test_without_h_the_learner_acts_on_its_field() -> None:
-    learner = Learner(Blind(), LearnerConfig(lookahead=4, exploration=0.0), seed=3)
-    x = np.array([100.0, -50.0])
-    assert learner.act(x) == pytest.approx(learner.output(x[None])[0], rel=1e-6)
+def test_without_h_lookahead_is_refused() -> None:
+    with pytest.raises(UwlInputError, match=r"lookahead \(lookahead=4\).*inverse model h"):
+        Learner(Blind(), LearnerConfig(lookahead=4, exploration=0.0), seed=3)
 
 
 @pytest.mark.parametrize("bad", [-1, 1.5, True, "3"])

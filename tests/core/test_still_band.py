@@ -56,7 +56,8 @@ def test_the_band_is_on_the_move_by_g_and_keeps_the_state_by_h() -> None:
 def test_no_band_at_zero_without_h_or_where_no_target_is_held() -> None:
     x, y = np.zeros(2), np.array([1.0, -1.0])
     assert banded(0.0)._banded(x, y).tolist() == [1.0, -1.0]
-    assert banded(0.5, plant=Mover(inverse=False))._banded(x, y).tolist() == [1.0, -1.0]
+    with pytest.raises(UwlInputError, match=r"still band.*inverse model h"):
+        banded(0.5, plant=Mover(inverse=False))
     assert banded(0.5, taught=False)._banded(x, y).tolist() == [1.0, -1.0]
     # a cell away from the taught one: its field is applied as it is
     assert banded(0.5)._banded(np.array([500.0, 0.0]), y).tolist() == [1.0, -1.0]
