@@ -23,7 +23,6 @@ hooks:
   - docs/hooks/notebooks.py
 exclude_docs: |
   hooks/
-  measurements/
   *.json
 validation:
   nav:
@@ -87,6 +86,22 @@ nav:
       - The method: concepts/method.md
       - Measurements and figures: concepts/measurements.md
       - Choices where the thesis is silent: choices.md
+      - Measurements behind the choices:
+          - measurements/index.md
+          - The faithful method: measurements/faithful.md
+          - Steps and probes: measurements/steps-and-probes.md
+          - Small initial output weights: measurements/initial-weights.md
+          - Hindsight on every seed: measurements/hindsight.md
+          - Walls, holds, a target limit: measurements/walls-holds-limits.md
+          - Probe waits: measurements/probe-waits.md
+          - Hindsight and System A: measurements/hindsight-and-system-a.md
+          - The single walk: measurements/single-walk.md
+          - uwl's default takes hindsight: measurements/default-hindsight.md
+          - The advantage rule's ceiling: measurements/advantage-ceiling.md
+          - Clicks from people: measurements/people.md
+          - Following a walker: measurements/following.md
+          - The emergency stop: measurements/emergency-stop.md
+          - The belief and the anchor: measurements/goal-anchor.md
       - Social positioning: social-positioning.md
   - Results:
       - Summary: results.md
