@@ -5,16 +5,20 @@
 repository's ``lab/`` folder: they work from a checkout (:mod:`uwl.cli.checkout`).
 
 Every argument of a sub-command is checked before its work starts (the preference loaded
-and placed on the map, the output folder writable, the hold within the walk): bad input
-prints one line, ``uwl: error: ...``, and exits with code 2.
+and placed on the map, the output folder made and a file written in it, the hold within
+the walk): bad input prints one line, ``uwl: error: ...``, and exits with code 2. Should
+``uwl run`` still fail to write its results at the end, it writes them to a new temporary
+folder instead, names it in that one line and exits with code 1.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib.util
 import os
 import sys
+import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import NoReturn
@@ -54,7 +58,7 @@ def seed_number(text: str) -> int:
 
 
 def _unwritable(folder: Path) -> str | None:
-    """Why ``folder`` cannot be made or written into, or ``None`` if it can (nothing made)."""
+    """Why ``folder`` cannot be made or written into, or ``None`` if it can (nothing left)."""
     if folder.exists() and not folder.is_dir():
         return f"{folder} is a file, not a folder"
     existing = folder
@@ -64,14 +68,37 @@ def _unwritable(folder: Path) -> str | None:
         return f"cannot make the folder: {existing} is a file"
     if not os.access(existing, os.W_OK | os.X_OK):
         return f"cannot write in {existing}"
+    return _probe(folder, existing)
+
+
+def _probe(folder: Path, existing: Path) -> str | None:
+    """Make ``folder`` and write a file in it, then remove both; why that failed, or ``None``.
+
+    Permissions alone do not tell: a file system may refuse new entries (``/proc``), be
+    read-only or be full, and root passes every permission check.
+    """
+    made = [folder, *folder.parents]
+    made = made[:made.index(existing)]  # the folders this probe makes, deepest first
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        handle, name = tempfile.mkstemp(prefix=".uwl-probe-", dir=folder)
+        os.close(handle)
+        os.unlink(name)
+    except OSError as exc:
+        return f"cannot make or write the folder ({exc.strerror or exc})"
+    finally:
+        for path in made:
+            with contextlib.suppress(OSError):
+                path.rmdir()
     return None
 
 
 def check_output_folder(path: Path, what: str = "--out") -> Path:
     """Check, before any work, that ``path`` is or can be made a folder that can be written.
 
-    Nothing is created: the nearest existing folder on the way must be one this process
-    may write into, and no part of the path may be a regular file.
+    No part of the path may be a regular file, and the folder is really made and a file
+    written in it; nothing is left behind: the probe file and the folders made for it are
+    removed again.
 
     Raises
     ------
@@ -238,7 +265,12 @@ def _run(args: argparse.Namespace) -> int:
                          config=config, hold=args.hold)
     name = outcome.report["preference"]
     out = args.out
-    write_run(outcome, out, figures=not args.no_figures)
+    failed: OSError | None = None
+    try:
+        write_run(outcome, out, figures=not args.no_figures)
+    except OSError as exc:  # checked up front, but a disk fills and folders vanish
+        failed, out = exc, Path(tempfile.mkdtemp(prefix="uwl-run-"))
+        write_run(outcome, out, figures=not args.no_figures)
     print(f"{'walk':>4} {'start_mm':>18} {'end_mm':>18} {'top@':>5} {'reward':>6} ok")
     for w in outcome.report["walks"]:
         start = "[{:7.0f},{:7.0f}]".format(*w["start_mm"])
@@ -251,6 +283,10 @@ def _run(args: argparse.Namespace) -> int:
     print(f"{name} {args.system} seed {args.seed}: {s['successes']}/{s['walks']} walks "
           f"succeeded (rate {s['success_rate']:.3f}; walks 2 on: "
           f"{'-' if tail is None else f'{tail:.3f}'}); wrote {out}")
+    if failed is not None:
+        print(f"uwl: error: --out {args.out}: cannot write the results "
+              f"({failed.strerror or failed}); they are in {out} instead", file=sys.stderr)
+        return 1
     return 0
 
 

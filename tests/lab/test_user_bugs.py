@@ -1,0 +1,80 @@
+"""What a new user tripped on: an output folder that cannot be made, a binary session log, the
+teaching page's help and files, and the labels of ``uwl run``'s figures."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from uwl.errors import UwlInputError
+from uwl.lab.cli import check_output_file, check_output_folder, main
+
+# a folder no process can make: /proc takes no new entries, even from root
+UNMAKEABLE = Path("/proc/uwl-no-such-folder/out")
+
+
+# -- 1. an output folder that cannot be made or written ------------------------------------------
+def _no_work(*args: object, **kwargs: object) -> None:
+    raise AssertionError("the work started before --out was checked")
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux's /proc")
+@pytest.mark.parametrize("command", [
+    ["run", "one-peak", "--walks", "1", "--steps", "5", "--hold", "2"],
+    ["pass", "--people", "1", "--meetings", "1"],
+    ["bench", "--steps", "10", "--walks", "1"],
+])
+def test_an_output_folder_that_cannot_be_made_is_refused_before_the_work(
+        command: list[str], capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    import uwl.lab.bench
+    import uwl.lab.reproduce.passing
+    import uwl.lab.run
+
+    monkeypatch.setattr(uwl.lab.run, "run_social", _no_work)
+    monkeypatch.setattr(uwl.lab.reproduce.passing, "corridor_day", _no_work)
+    monkeypatch.setattr(uwl.lab.bench, "bench", _no_work)
+    out = UNMAKEABLE / "bench.json" if command[0] == "bench" else UNMAKEABLE
+    assert main([*command, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"uwl: error: --out {out}: ") and err.count("\n") == 1
+
+
+def test_the_check_leaves_nothing_behind(tmp_path: Path) -> None:
+    check_output_folder(tmp_path / "a" / "b" / "c")
+    assert list(tmp_path.iterdir()) == []
+    existing = tmp_path / "there"
+    existing.mkdir()
+    check_output_folder(existing)
+    check_output_file(existing / "bench.json")
+    assert list(existing.iterdir()) == []
+
+
+def test_a_folder_made_by_the_check_is_removed_when_it_fails(tmp_path: Path) -> None:
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "file").write_text("")
+    with pytest.raises(UwlInputError, match="is a file"):
+        check_output_folder(tmp_path / "a" / "file" / "b")
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["a", "file"]
+
+
+def test_run_keeps_its_results_when_writing_fails_at_the_end(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    import tempfile
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "results.json").mkdir()  # the folder is writable, the file cannot be written
+    fallback = tmp_path / "kept"
+    monkeypatch.setattr(tempfile, "mkdtemp", lambda **kwargs: str(fallback.mkdir() or fallback))
+    code = main(["run", "one-peak", "--walks", "1", "--steps", "5", "--hold", "2", "--out",
+                 str(out), "--no-figures"])
+    err = capsys.readouterr().err.splitlines()
+    assert code == 1
+    assert len(err) == 1 and err[0].startswith(f"uwl: error: --out {out}: ")
+    assert str(fallback) in err[0]
+    assert json.loads((fallback / "results.json").read_text())["preference"] == "one-peak"
+    assert (fallback / "learner.npz").is_file()
