@@ -78,3 +78,24 @@ def test_run_keeps_its_results_when_writing_fails_at_the_end(
     assert str(fallback) in err[0]
     assert json.loads((fallback / "results.json").read_text())["preference"] == "one-peak"
     assert (fallback / "learner.npz").is_file()
+
+
+# -- 2. a session log that is not text -----------------------------------------------------------
+def test_resuming_a_binary_file_says_what_was_expected(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("starlette", reason="uwl teach needs uwl's 'teach' extra")
+    log = tmp_path / "learner.npz"
+    log.write_bytes(b"PK\x03\x04\x14\x00\x00\x00\x08\x00\xff\xfe\x80\x81")
+    assert main(["teach", "--resume", str(log)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"uwl: error: {log}: ") and err.count("\n") == 1
+    assert "session.jsonl" in err
+
+
+def test_a_log_line_that_is_not_an_event_is_refused(tmp_path: Path) -> None:
+    from uwl.lab.teach.session import read_log
+
+    log = tmp_path / "session.jsonl"
+    log.write_text('{"event": "session", "version": 1}\n[1, 2]\n')
+    with pytest.raises(UwlInputError, match="not a session log"):
+        read_log(log)

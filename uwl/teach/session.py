@@ -408,17 +408,23 @@ def read_log(path: str | Path) -> list[dict[str, Any]]:
     Raises
     ------
     UwlInputError
-        If the file is missing, a line is not JSON, or the header is not a session's.
+        If the file is missing or not text, a line is not a JSON object, or the header is
+        not a session's.
     """
     p = Path(path)
     try:
         lines = p.read_text(encoding="utf-8").splitlines()
     except OSError as exc:
         raise UwlInputError(f"{p}: cannot read the session log ({exc})") from exc
+    except UnicodeDecodeError:
+        raise UwlInputError(f"{p}: not a session log: expected the text file {LOG_NAME} "
+                            f"that uwl teach writes (JSON lines), got binary data") from None
     try:
         events = [json.loads(line) for line in lines if line.strip()]
     except json.JSONDecodeError as exc:
         raise UwlInputError(f"{p}: not a session log ({exc})") from exc
+    if not all(isinstance(e, dict) for e in events):
+        raise UwlInputError(f"{p}: not a session log (a line is not a JSON object)")
     if not events or events[0].get("event") != "session":
         raise UwlInputError(f"{p}: not a session log (no session header)")
     if events[0].get("version") != LOG_VERSION:
