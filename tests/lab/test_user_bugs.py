@@ -4,12 +4,13 @@ teaching page's help and files, and the labels of ``uwl run``'s figures."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
 
 from uwl.errors import UwlInputError
-from uwl.lab.cli import check_output_file, check_output_folder, main
+from uwl.lab.cli import build_parser, check_output_file, check_output_folder, main
 
 # a folder no process can make: /proc takes no new entries, even from root
 UNMAKEABLE = Path("/proc/uwl-no-such-folder/out")
@@ -99,3 +100,24 @@ def test_a_log_line_that_is_not_an_event_is_refused(tmp_path: Path) -> None:
     log.write_text('{"event": "session", "version": 1}\n[1, 2]\n')
     with pytest.raises(UwlInputError, match="not a session log"):
         read_log(log)
+
+
+# -- 3. uwl teach's default folder ---------------------------------------------------------------
+@pytest.mark.parametrize("what, name", [(["corridor"], "corridor"), (["--blank"], "blank")])
+def test_teach_writes_the_folder_its_help_names(what: list[str], name: str, tmp_path: Path,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    pytest.importorskip("starlette", reason="uwl teach needs uwl's 'teach' extra")
+    from uwl.lab import cli
+
+    parser = build_parser()
+    teach = parser._subparsers._group_actions[0].choices["teach"]  # type: ignore[union-attr]
+    (help_text,) = [a.help for a in teach._actions if "--out" in a.option_strings]
+    named = re.search(r"default (\S+?)[,;)]", help_text or "")
+    assert named is not None, help_text
+    assert "PREFERENCE" in named[1] and "blank" in (help_text or "")
+    monkeypatch.chdir(tmp_path)
+    args = parser.parse_args(["teach", *what, "--plant", "pioneer", "--seed", "7"])
+    cli._check_teach(args)
+    expected = named[1].replace("PREFERENCE", name).replace("PLANT", "pioneer") \
+        .replace("SEED", "7")
+    assert args.out == Path(expected)

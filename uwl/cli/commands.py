@@ -188,7 +188,8 @@ def build_parser() -> argparse.ArgumentParser:
                        help="steps per second to begin with (default 2)")
     teach.add_argument("--seed", type=seed_number, default=0, help="seed (default 0)")
     teach.add_argument("--out", type=Path, default=None,
-                       help="session folder (default runs/teach/PREFERENCE-sSEED)")
+                       help="session folder (default runs/teach/PREFERENCE-PLANT-sSEED, "
+                       "PREFERENCE being blank with --blank)")
     return parser
 
 
