@@ -1,9 +1,10 @@
 """The teaching page end to end, in headless Chromium: clicks reach the learner and replay.
 
 A session is served on a free port of 127.0.0.1; the page is opened, played, paused,
-rewarded and penalised by mouse and key, sent malformed messages and a flood, and ended
-with "Satisfied". Screenshots during and after the session go to ``UWL_SCREENSHOTS`` (a
-temporary folder unless given).
+rewarded and penalised by mouse and key, sent malformed messages and a flood (whose
+warning must go once it has passed), and ended with "Satisfied"; the console must stay
+clear of errors and every file the page asks for must be served. Screenshots during and
+after the session go to ``UWL_SCREENSHOTS`` (a temporary folder unless given).
 """
 
 from __future__ import annotations
@@ -56,6 +57,9 @@ def test_a_person_teaches_in_the_browser(browser: Any, tmp_path: Path) -> None:
         page = browser.new_page(viewport={"width": 1100, "height": 900})
         errors: list[str] = []
         page.on("pageerror", lambda e: errors.append(str(e)))
+        page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+        missing: list[str] = []  # a file the page asks for that is not served (a favicon)
+        page.on("response", lambda r: missing.append(r.url) if r.status >= 400 else None)
         page.goto(url)
         page.wait_for_function("document.body.dataset.paused === 'true'", timeout=5_000)
         page.check("#show-trace")
@@ -90,7 +94,9 @@ def test_a_person_teaches_in_the_browser(browser: Any, tmp_path: Path) -> None:
         assert live.pace == 20.0
 
         # the robot's behaviour changes accordingly: away from the penalised move (6-4)
-        page.wait_for_timeout(1100)  # let the flood's second pass
+        # the flood's warning goes once its second has passed without another message
+        page.wait_for_function("document.getElementById('error').textContent === ''",
+                               timeout=5_000)
         run_on(page, 5)
         assert session.learner.output(move.x[None])[0] @ move.y / along < 0.25
 
@@ -120,7 +126,7 @@ def test_a_person_teaches_in_the_browser(browser: Any, tmp_path: Path) -> None:
                                "i => i.complete && i.naturalWidth > 0)", timeout=10_000)
         assert "8.4" in page.inner_text("#stats")
         page.screenshot(path=str(out / "teach-after.png"), full_page=True)
-        assert errors == []
+        assert errors == [] and missing == []
 
     values = [e["value"] for e in session.events if e["event"] == "feedback"]
     assert values == [-1, 1, -1]

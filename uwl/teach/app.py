@@ -13,7 +13,9 @@ sends JSON messages::
 
 A message that is not one of these (not JSON, an unknown type, a value out of range), a
 comment the session refuses, or more than ``FLOOD_LIMIT`` messages in a second is answered
-``{"type": "error", "message": ...}`` and changes nothing.
+``{"type": "error", "message": ...}`` and changes nothing. The flood's error also carries
+``"clear_after_s"``: the page takes the warning down when that long has passed without
+another, the rate being back under the limit by then.
 """
 
 from __future__ import annotations
@@ -44,6 +46,8 @@ PACE_RANGE = (0.25, 20.0)
 """The slowest and fastest pace, steps per second."""
 FLOOD_LIMIT = 30
 """The most messages a page may send in one second; more are refused."""
+FLOOD_WINDOW_S = 1.0
+"""The window, in seconds, over which :data:`FLOOD_LIMIT` counts a page's messages."""
 MESSAGE_LIMIT = 1000
 """The longest message accepted, in characters."""
 STATIC = Path(str(resources.files("uwl.teach") / "static"))
@@ -253,12 +257,16 @@ def create_app(live: Live) -> Starlette:
                 text = await ws.receive_text()
                 now = time.monotonic()
                 recent.append(now)
-                while recent and now - recent[0] > 1.0:
+                while recent and now - recent[0] > FLOOD_WINDOW_S:
                     recent.popleft()
+                if len(recent) > FLOOD_LIMIT:
+                    # the page clears the warning once a window has passed without one
+                    await ws.send_text(json.dumps({
+                        "type": "error", "clear_after_s": FLOOD_WINDOW_S,
+                        "message": f"more than {FLOOD_LIMIT} messages in a second: this "
+                                   f"one was ignored"}))
+                    continue
                 try:
-                    if len(recent) > FLOOD_LIMIT:
-                        raise UwlInputError(f"more than {FLOOD_LIMIT} messages in a second: "
-                                            f"this one was ignored")
                     reply = live.handle(parse_message(text))
                 except UwlInputError as exc:
                     await ws.send_text(json.dumps({"type": "error", "message": str(exc)}))

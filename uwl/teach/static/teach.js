@@ -71,11 +71,23 @@ function summary(m) {
   $("summary").hidden = false;
 }
 
+// a warning that holds only while its cause lasts (a flood) comes with when to clear it
+let clearing = null;
+function warn(m) {
+  $("error").textContent = m.message;
+  clearTimeout(clearing);
+  if (m.clear_after_s) {
+    clearing = setTimeout(() => {
+      if ($("error").textContent === m.message) $("error").textContent = "";
+    }, 1000 * m.clear_after_s);
+  }
+}
+
 ws.onmessage = (ev) => {
   const m = JSON.parse(ev.data);
   if (m.type === "hello") hello = m;
   else if (m.type === "state") show(m);
-  else if (m.type === "error") $("error").textContent = m.message;
+  else if (m.type === "error") warn(m);
   else if (m.type === "ack") {
     $("error").textContent = "";
     $("last").textContent = `${m.value > 0 ? "rewarded" : "penalised"} step ${m.step}`;

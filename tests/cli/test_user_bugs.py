@@ -1,16 +1,20 @@
 """What a new user tripped on: an output folder that cannot be made, a binary session log, the
-teaching page's help and files, and the labels of ``uwl run``'s figures."""
+teaching page's help and files."""
 
 from __future__ import annotations
 
 import json
 import re
+import shutil
+import subprocess
+import warnings
 from pathlib import Path
+from typing import Any
 
 import pytest
 
+from uwl.cli.commands import build_parser, check_output_file, check_output_folder, main
 from uwl.errors import UwlInputError
-from uwl.lab.cli import build_parser, check_output_file, check_output_folder, main
 
 # a folder no process can make: /proc takes no new entries, even from root
 UNMAKEABLE = Path("/proc/uwl-no-such-folder/out")
@@ -30,13 +34,13 @@ def _no_work(*args: object, **kwargs: object) -> None:
 def test_an_output_folder_that_cannot_be_made_is_refused_before_the_work(
         command: list[str], capsys: pytest.CaptureFixture[str],
         monkeypatch: pytest.MonkeyPatch) -> None:
-    import uwl.lab.bench
-    import uwl.lab.reproduce.passing
-    import uwl.lab.run
+    import lab.reproduce.passing
+    import uwl.cli.bench
+    import uwl.cli.run
 
-    monkeypatch.setattr(uwl.lab.run, "run_social", _no_work)
-    monkeypatch.setattr(uwl.lab.reproduce.passing, "corridor_day", _no_work)
-    monkeypatch.setattr(uwl.lab.bench, "bench", _no_work)
+    monkeypatch.setattr(uwl.cli.run, "run_social", _no_work)
+    monkeypatch.setattr(lab.reproduce.passing, "corridor_day", _no_work)
+    monkeypatch.setattr(uwl.cli.bench, "bench", _no_work)
     out = UNMAKEABLE / "bench.json" if command[0] == "bench" else UNMAKEABLE
     assert main([*command, "--out", str(out)]) == 2
     err = capsys.readouterr().err
@@ -94,7 +98,7 @@ def test_resuming_a_binary_file_says_what_was_expected(
 
 
 def test_a_log_line_that_is_not_an_event_is_refused(tmp_path: Path) -> None:
-    from uwl.lab.teach.session import read_log
+    from uwl.teach.session import read_log
 
     log = tmp_path / "session.jsonl"
     log.write_text('{"event": "session", "version": 1}\n[1, 2]\n')
@@ -107,7 +111,7 @@ def test_a_log_line_that_is_not_an_event_is_refused(tmp_path: Path) -> None:
 def test_teach_writes_the_folder_its_help_names(what: list[str], name: str, tmp_path: Path,
                                                 monkeypatch: pytest.MonkeyPatch) -> None:
     pytest.importorskip("starlette", reason="uwl teach needs uwl's 'teach' extra")
-    from uwl.lab import cli
+    from uwl.cli import commands
 
     parser = build_parser()
     teach = parser._subparsers._group_actions[0].choices["teach"]  # type: ignore[union-attr]
@@ -117,7 +121,90 @@ def test_teach_writes_the_folder_its_help_names(what: list[str], name: str, tmp_
     assert "PREFERENCE" in named[1] and "blank" in (help_text or "")
     monkeypatch.chdir(tmp_path)
     args = parser.parse_args(["teach", *what, "--plant", "pioneer", "--seed", "7"])
-    cli._check_teach(args)
+    commands._check_teach(args)
     expected = named[1].replace("PREFERENCE", name).replace("PLANT", "pioneer") \
         .replace("SEED", "7")
     assert args.out == Path(expected)
+
+
+# -- 4. the teaching page: every file it asks for, and a flood's warning that clears ------------
+def _client(folder: Path) -> Any:
+    """A Starlette test client of a teaching session in ``folder``."""
+    pytest.importorskip("starlette", reason="the teaching page needs uwl's 'teach' extra")
+    pytest.importorskip("httpx", reason="starlette's test client needs httpx")
+    with warnings.catch_warnings():  # its import warns that it will move to httpx2
+        warnings.simplefilter("ignore")
+        from starlette.testclient import TestClient
+
+    from uwl.teach.app import Live, create_app
+    from uwl.teach.session import TeachingSession
+
+    return TestClient(create_app(Live(TeachingSession(folder, walk_steps=5))))
+
+
+def test_the_app_serves_every_file_the_page_asks_for(tmp_path: Path) -> None:
+    with _client(tmp_path) as client:
+        page = client.get("/").text
+        asked = re.findall(r'(?:src|href)="([^"]+)"', page)
+        assert "/static/teach.js" in asked
+        for url in asked:
+            if not url.startswith("data:"):
+                assert client.get(url).status_code == 200, url
+        # without an icon of its own, a browser asks for /favicon.ico, which is not served
+        assert re.search(r'<link rel="icon" href="data:', page), "the page names no icon"
+
+
+def test_the_flood_warning_says_when_it_clears(tmp_path: Path) -> None:
+    from uwl.teach.app import FLOOD_LIMIT, FLOOD_WINDOW_S
+
+    with _client(tmp_path) as client, client.websocket_connect("/ws") as ws:
+        ws.receive_json(), ws.receive_json()  # hello, state
+        replies = []
+        for _ in range(FLOOD_LIMIT + 2):
+            ws.send_text('{"type": "pause"}')
+            replies.append(ws.receive_json())
+        floods = [r for r in replies if r["type"] == "error"]
+        assert len(floods) == 2 and all(r["clear_after_s"] == FLOOD_WINDOW_S for r in floods)
+
+
+# teach.js in Node, with the page's elements, its socket and its clock stubbed
+PAGE_IN_NODE = r"""
+const vm = require("vm"), fs = require("fs");
+const els = {}, timers = new Map(), sockets = [];
+let now = 0, ids = 0;
+const el = (id) => els[id] ??= {textContent: "", checked: false, hidden: true, dataset: {},
+  addEventListener() {}, getContext: () => new Proxy({}, {get: () => () => {}})};
+class WebSocket { static OPEN = 1; readyState = 1; constructor() { sockets.push(this); } send() {} }
+const page = {document: {getElementById: el, addEventListener() {}, body: {dataset: {}}},
+  window: {}, location: {host: "test"}, WebSocket, JSON, Math, Date,
+  setTimeout: (f, ms) => { timers.set(++ids, [now + ms, f]); return ids; },
+  clearTimeout: (id) => timers.delete(id)};
+vm.runInNewContext(fs.readFileSync(process.argv[2], "utf8"), page);
+const wait = (ms) => {
+  now += ms;
+  for (const [id, [at, f]] of [...timers]) if (at <= now) { timers.delete(id); f(); }
+};
+const say = (m) => sockets[0].onmessage({data: JSON.stringify(m)});
+const flood = {type: "error", message: "more than 30 messages in a second", clear_after_s: 1};
+const seen = [];
+say(flood); wait(600); say(flood); wait(600); seen.push(el("error").textContent);
+wait(500); seen.push(el("error").textContent);
+say({type: "error", message: "not JSON"}); wait(5000); seen.push(el("error").textContent);
+say(flood); say({type: "error", message: "not JSON"}); wait(2000);
+seen.push(el("error").textContent);
+console.log(JSON.stringify(seen));
+"""
+
+
+@pytest.mark.skipif(shutil.which("node") is None, reason="needs Node.js to run teach.js")
+def test_the_page_takes_the_flood_warning_down_once_it_has_passed(tmp_path: Path) -> None:
+    from uwl.teach.app import STATIC
+
+    harness = tmp_path / "page.js"
+    harness.write_text(PAGE_IN_NODE)
+    node = subprocess.run(["node", str(harness), str(STATIC / "teach.js")],
+                          capture_output=True, text=True, timeout=60, check=True)
+    during, after, other, other_after_flood = json.loads(node.stdout)
+    assert during.startswith("more than 30")  # each refused message holds it a second more
+    assert after == ""  # a second after the last, the rate is back under the limit
+    assert other == "not JSON" and other_after_flood == "not JSON"  # other errors stay
