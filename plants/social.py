@@ -66,6 +66,7 @@ class SocialPositioning(Plant):
     # the human frame: the person at the origin facing +x, so +y is their left (3.1)
     state_labels = ("ahead of the person (mm)", "left of the person (mm)")
     state_marks = (StateMark("person, facing +x", (0.0, 0.0), marker=">"),)
+    control_unit = "mm"  # the displacement asked for in one step
 
     def __init__(self, preference: Preference | str = "one-peak",
                  limit_mm: float = SPEED_LIMIT_MM_S * TIME_STEP_S,

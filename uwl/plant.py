@@ -67,6 +67,9 @@ class Plant(ABC):
     state_marks: tuple[StateMark, ...] = ()
     """Points that figures of the state plane mark, e.g. a person at the origin; none by
     default."""
+    control_unit: str | None = None
+    """The unit of the control ``y``, which figures of the outputs put on their axis (e.g.
+    ``"mm"``); ``None`` leaves the axis without one."""
 
     def __init__(self, state_low: ArrayLike, state_high: ArrayLike, control_limit: ArrayLike):
         low = np.atleast_1d(np.asarray(state_low, dtype=np.float64))

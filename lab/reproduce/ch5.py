@@ -173,10 +173,10 @@ def _figures(out: Path, seed: int, budget: Budget, seeds_success: list[list[bool
             [f"after {budget.surface_walk} walks", f"after {budget.walks} walks"],
             figs / "fig5-4-integrated-output.png"),
         fig.plot_measurements(record, figs / "fig5-6-measurements-first.png",
-                              walks=range(1, min(5, budget.walks) + 1)),
+                              walks=range(1, min(5, budget.walks) + 1), unit=plant.control_unit),
         fig.plot_measurements(record, figs / "fig5-7-measurements-late.png",
                               walks=range(max(1, budget.walks - budget.late_walks),
-                                          budget.walks + 1)),
+                                          budget.walks + 1), unit=plant.control_unit),
         drawing.plot_success_by_walk(seeds_success, figs / "success-by-walk.png",
                                      title=f"one peak, System A: {len(seeds_success)} seeds"),
     ]

@@ -224,7 +224,7 @@ def _corridor_figures(out: Path, seed: int, budget: Budget, system: System,
             [f"after {n} walks", f"after {total} walks"],
             figs / f"fig{nums[2]}-integrated-output-{tag}.png"),
         fig.plot_measurements(record, figs / f"fig{nums[3]}-measurements-{tag}.png",
-                              walks=range(max(1, n - 1), total + 1)),
+                              walks=range(max(1, n - 1), total + 1), unit=both.control_unit),
         drawing.plot_success_by_walk(seeds_success, figs / f"success-by-walk-{tag}.png",
                                      phases=[(1, "upper half"), (n + 1, "lower half")],
                                      title=f"corridor, System {system}: "

@@ -75,6 +75,7 @@ class PassingPlant(Plant):
     memory_resolution = RESOLUTION
     state_labels = ("ahead of the person (mm)", "left of the person (mm)")
     state_marks = (StateMark("person, walking to +x", (0.0, 0.0), marker=">"),)
+    control_unit = "mm"  # the displacement over one step
 
     def __init__(self, preference: PassingPreference | str = "passing",
                  person_speed_mm_s: float = WALKING_SPEED_MM_S, dt: float = TIME_STEP_S,

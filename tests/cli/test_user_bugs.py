@@ -1,5 +1,5 @@
 """What a new user tripped on: an output folder that cannot be made, a binary session log, the
-teaching page's help and files."""
+teaching page's help and files, and the labels of ``uwl run``'s figures."""
 
 from __future__ import annotations
 
@@ -11,9 +11,14 @@ import warnings
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
+from matplotlib.figure import Figure
+from matplotlib.patches import Rectangle
 
+from uwl.analysis import figures
 from uwl.cli.commands import build_parser, check_output_file, check_output_folder, main
+from uwl.cli.run import run_social, write_run
 from uwl.errors import UwlInputError
 
 # a folder no process can make: /proc takes no new entries, even from root
@@ -208,3 +213,70 @@ def test_the_page_takes_the_flood_warning_down_once_it_has_passed(tmp_path: Path
     assert during.startswith("more than 30")  # each refused message holds it a second more
     assert after == ""  # a second after the last, the rate is back under the limit
     assert other == "not JSON" and other_after_flood == "not JSON"  # other errors stay
+
+
+# -- 5. the figures' units, notes and legends ----------------------------------------------------
+@pytest.fixture(scope="module")
+def drawn(tmp_path_factory: pytest.TempPathFactory) -> dict[str, dict[str, Figure]]:
+    """``uwl run``'s figures on one-peak and the corridor, kept instead of written."""
+    kept: dict[str, dict[str, Figure]] = {}
+    with pytest.MonkeyPatch.context() as mp:
+        for pref in ("one-peak", "corridor"):
+            mine: dict[str, Figure] = {}
+
+            def keep(fig: Figure, path: str | Path, dpi: float = figures.DPI,
+                     mine: dict[str, Figure] = mine) -> Path:
+                mine[Path(path).name] = fig
+                return Path(path)
+
+            mp.setattr(figures, "save_figure", keep)
+            outcome = run_social(pref, walks=5, steps=12, hold=4, seed=0, show_progress=False)
+            write_run(outcome, tmp_path_factory.mktemp(pref))
+            kept[pref] = mine
+    return kept
+
+
+def test_the_output_axis_of_the_measurements_has_the_plants_unit(
+        drawn: dict[str, dict[str, Figure]]) -> None:
+    for name in ("measurements.png", "measurements_first.png"):
+        assert drawn["one-peak"][name].axes[0].get_ylabel() == "(a) output $y$ (mm)"
+
+
+def test_the_measurements_say_the_reward_drops_at_each_walks_start(
+        drawn: dict[str, dict[str, Figure]]) -> None:
+    reward = drawn["one-peak"]["measurements.png"].axes[1]
+    note = " ".join([reward.get_title(loc="left"), *(t.get_text() for t in reward.texts)])
+    assert "walk" in note and "0" in note and "start" in note
+
+
+def _region_artists(fig: Figure) -> tuple[list[str], list[Rectangle]]:
+    ax = fig.axes[0]
+    legends = [*fig.legends, *([ax.get_legend()] if ax.get_legend() else [])]
+    names = [t.get_text() for legend in legends for t in legend.get_texts()]
+    hatched = [p for p in ax.patches if isinstance(p, Rectangle) and p.get_hatch()]
+    return names, hatched
+
+
+@pytest.mark.parametrize("name", ["walks.png", "output_surface.png"])
+def test_the_corridors_wall_is_named_and_its_far_side_drawn_apart(
+        name: str, drawn: dict[str, dict[str, Figure]]) -> None:
+    fig = drawn["corridor"][name]
+    names, hatched = _region_artists(fig)
+    assert any(n.startswith("wall") for n in names), names
+    assert "not reachable" in names
+    # the lower peak lies under the hatching, the upper one in the clear
+    assert len(hatched) == 1
+    _, y = hatched[0].get_xy()
+    # the wall is the corridor's midline, y = 0 (the robot stops 1 mm short of it)
+    assert y == -1500.0 and y + hatched[0].get_height() == pytest.approx(0.0, abs=1.5)
+    assert hatched[0].get_facecolor()[3] > 0  # it lightens the peak, not only hatches it
+    assert "not reachable" in [t.get_text() for t in fig.axes[0].texts]
+    walls = [line for line in fig.axes[0].lines if line.get_linestyle() == "--"
+             and np.allclose(line.get_ydata(), 0.0, atol=1.5)]
+    assert len(walls) == 1 and sorted(walls[0].get_xdata()) == [-1500.0, 1500.0]
+
+
+def test_one_peak_has_no_wall_and_nothing_unreachable(
+        drawn: dict[str, dict[str, Figure]]) -> None:
+    names, hatched = _region_artists(drawn["one-peak"]["walks.png"])
+    assert not any(n.startswith("wall") for n in names) and not hatched

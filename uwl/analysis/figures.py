@@ -45,6 +45,8 @@ MIN_BAR_SHARE = 400
 _SURFACE_CMAP = "Greys"
 _PRIMARY_SHADE = "0.45"
 _SECONDARY_SHADE = "0.78"
+_UNREACHABLE_FILL = (1.0, 1.0, 1.0, 0.6)
+_UNREACHABLE_HATCH = "0.55"
 
 
 # -- shared helpers ---------------------------------------------------------------------------
@@ -119,14 +121,45 @@ def _reward_levels(R: FloatArray) -> tuple[FloatArray, FloatArray | None]:
     return np.linspace(0.0, 1.0, 11), None
 
 
-def _region_outline(ax: Axes, plant: Plant) -> None:
-    """Outline the region the state may be in, where the plant narrows its box."""
-    low, high = plant.bounds()
-    if np.allclose(low, plant.state_low) and np.allclose(high, plant.state_high):
-        return
-    ax.add_patch(Rectangle((float(low[0]), float(low[1])), float(high[0] - low[0]),
-                           float(high[1] - low[1]), fill=False, linestyle="--",
-                           edgecolor="0.3", linewidth=1.0, label="allowed region"))
+def _region(ax: Axes, plant: Plant) -> list[Line2D | Patch]:
+    """Draw the walls of the region the state may be in, and hatch the box beyond them.
+
+    Where the plant narrows its box (:meth:`~uwl.plant.Plant.bounds`), each edge of the
+    region inside the box is a wall the state stops at, a dashed line; the box beyond it
+    cannot be reached, so it is lightened, hatched and named, and a reward peak there is
+    not read as one to climb. Returns the legend's entries for them (none for a region
+    that is the whole box).
+    """
+    low, high = (np.asarray(b, dtype=np.float64) for b in plant.bounds())
+    box_low, box_high = plant.state_low, plant.state_high
+    strips: list[tuple[FloatArray, FloatArray]] = []  # (low corner, high corner) of each
+    for i in range(2):
+        j = 1 - i
+        for edge, beyond in ((low[i], box_low[i]), (high[i], box_high[i])):
+            if np.isclose(edge, beyond):
+                continue
+            wall = np.empty((2, 2))
+            wall[:, i], wall[:, j] = edge, (low[j], high[j])
+            ax.plot(wall[:, 0], wall[:, 1], color="0.2", linestyle="--", linewidth=1.1,
+                    zorder=2)
+            corner_a, corner_b = box_low.copy(), box_high.copy()
+            corner_a[i], corner_b[i] = min(edge, beyond), max(edge, beyond)
+            strips.append((corner_a, corner_b))
+    if not strips:
+        return []
+    for a, b in strips:
+        ax.add_patch(Rectangle((float(a[0]), float(a[1])), float(b[0] - a[0]),
+                               float(b[1] - a[1]), facecolor=_UNREACHABLE_FILL,
+                               edgecolor=_UNREACHABLE_HATCH, hatch="//", linewidth=0.0,
+                               zorder=1.5))
+    a, b = max(strips, key=lambda s: float(np.prod(s[1] - s[0])))
+    ax.text(float(a[0] + b[0]) / 2.0, float(a[1] + b[1]) / 2.0, "not reachable",
+            ha="center", va="center", fontsize=9, color="0.2", zorder=4,
+            bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.85})
+    return [Line2D([], [], color="0.2", linestyle="--", linewidth=1.1,
+                   label="wall: the region's edge"),
+            Patch(facecolor=_UNREACHABLE_FILL, edgecolor=_UNREACHABLE_HATCH, hatch="//",
+                  linewidth=0.0, label="not reachable")]
 
 
 def _frame(ax: Axes, plant: Plant, labels: tuple[str, str] | None) -> None:
@@ -214,7 +247,7 @@ def plot_walks(record: Record, plant: Plant, path: str | Path,
     if steps is not None:
         bar.set_ticks(list(steps))
         bar.set_ticklabels([f"{s:.2f}" for s in steps])
-    _region_outline(ax, plant)
+    region = _region(ax, plant)
     cols = record.columns
     xs = np.asarray(cols["x"], dtype=np.float64)
     xn = np.asarray(cols["x_next"], dtype=np.float64)
@@ -236,8 +269,8 @@ def plot_walks(record: Record, plant: Plant, path: str | Path,
     handles = [Line2D([], [], marker="o", linestyle="", color="0.5", markeredgecolor="k",
                       label="start"),
                Line2D([], [], marker="D", linestyle="", color="0.5", markeredgecolor="k",
-                      label="end")]
-    fig.legend(handles=handles, loc="outside lower center", ncols=2, fontsize=9,
+                      label="end"), *region]
+    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=9,
                frameon=False)
     ax.set_title(f"{type(plant).__name__}: walks {', '.join(map(str, chosen))}")
     return save_figure(fig, path)
@@ -373,12 +406,12 @@ def plot_output_surface(learner: Learner, path: str | Path, grid: int = 20,
         if len(centres):
             ax.scatter(centres[:, 0], centres[:, 1], c=targets[:, 0], cmap="coolwarm",
                        vmin=-k, vmax=k, s=14, edgecolors="k", linewidths=0.4, zorder=3)
-    _region_outline(ax, plant)
+    handles += _region(ax, plant)
     _state_marks(ax, plant)
     _frame(ax, plant, labels)
-    if handles:
-        ax.legend(handles=handles, loc="center left", bbox_to_anchor=(0.0, -0.14),
-                  ncols=len(handles), fontsize=8, frameon=False)
+    if handles:  # beside the arrows' key, in rows of two
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.0, -0.115),
+                  ncols=min(2, len(handles)), fontsize=8, frameon=False)
     ax.set_title(f"Output after {learner.step} steps, {len(centres)} training patterns "
                  f"(K = {', '.join(f'{v:g}' for v in limit)})", fontsize=11)
     return save_figure(fig, path)
@@ -440,7 +473,7 @@ def _empty(ax: Axes, text: str) -> None:
 
 
 def plot_measurements(record: Record, path: str | Path,
-                      walks: Iterable[int] | None = None) -> Path:
+                      walks: Iterable[int] | None = None, *, unit: str | None = None) -> Path:
     """Draw the system measurements of a run on stacked panels over the step (Fig. 5-6).
 
     Panels: (a) each axis network's output; (b) the reward; (c) the adaptive thread's MSE
@@ -448,7 +481,9 @@ def plot_measurements(record: Record, path: str | Path,
     and reactive learning rates; (e) the training set's size, over grey bars at the steps
     whose training data were updated, dark for the primary rule (8-6, 6-3) and light for
     the secondary rule (8-7, 6-4). Dotted lines mark where walks begin, and every line
-    breaks there. A thread that did not run (its columns are NaN) is left out.
+    breaks there; the reward panel notes that the reward jumps where a walk starts, often
+    down to 0, since each walk starts at a new point. A thread that did not run (its columns are
+    NaN) is left out.
 
     Parameters
     ----------
@@ -458,6 +493,9 @@ def plot_measurements(record: Record, path: str | Path,
         Where to write the PNG.
     walks
         Walk indices to draw, e.g. ``range(1, 6)`` for the first five; all by default.
+    unit
+        The unit of the outputs, for their axis: the plant's
+        :attr:`~uwl.plant.Plant.control_unit`. ``None`` draws the axis without one.
 
     Returns
     -------
@@ -497,12 +535,14 @@ def plot_measurements(record: Record, path: str | Path,
 
     _axis_lines(ax_y, line_steps, y, "output")
     ax_y.axhline(0.0, color="0.6", linewidth=0.6)
-    ax_y.set_ylabel("output $y$")
+    ax_y.set_ylabel("output $y$" if unit is None else f"output $y$ ({unit})")
     ax_y.legend(loc="upper right", fontsize=8, ncols=y.shape[1])
 
     ax_r.plot(line_steps, reward, color="k", linewidth=0.9)
     ax_r.set_ylim(-0.05, 1.05)
     ax_r.set_ylabel("reward $r$")
+    ax_r.set_title("each walk starts at a new point (dotted lines), so $r$ jumps there, "
+                   "often down to 0", loc="left", fontsize=8, color="0.3")
 
     drawn = _axis_lines(ax_e, line_steps, mse, "adaptive MSE", positive=True)
     drawn += _axis_lines(ax_e, line_steps, r_err, "reactive error", style="--", positive=True)

@@ -104,8 +104,10 @@ def write_run(outcome: RunOutcome, out: Path, figures: bool = True) -> list[Path
         written.append(fig.plot_output_surface(outcome.learner, out / "output_surface.png",
                                                plant=outcome.plant))
         first = min(FIRST_WALKS, len(outcome.results))
-        written.append(fig.plot_measurements(outcome.record, out / "measurements.png"))
+        unit = outcome.plant.control_unit
+        written.append(fig.plot_measurements(outcome.record, out / "measurements.png",
+                                             unit=unit))
         written.append(fig.plot_measurements(outcome.record, out / "measurements_first.png",
-                                             walks=range(1, first + 1)))
+                                             walks=range(1, first + 1), unit=unit))
         written.append(fig.plot_learning_curve(outcome.results, out / "learning_curve.png"))
     return written
