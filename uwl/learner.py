@@ -30,7 +30,7 @@ from uwl.credit import penalised, salient
 from uwl.errors import UwlInputError
 from uwl.lookahead import plan
 from uwl.measurements import StepMeasurement
-from uwl.memory import Move, TrainingMemory, Update
+from uwl.memory import Move, Proposal, TrainingMemory, Update
 from uwl.network import AxisNetworks
 from uwl.parts import choose, refuse_unmet
 from uwl.plant import Plant
@@ -391,17 +391,19 @@ class Learner:
                 undo: FloatArray | None, cell: tuple[int, ...]) -> list[Update]:
         # y is the control the move is credited as (_credited): the applied one by default
         mem = self.memory
-        updates: list[Update] = []
+        proposals: list[Proposal] = []
         if self.config.binary_feedback:
             move = Move(k, x, y, x_next)
             if self._weighs_clicks:
                 updates = self._credit(k, move, d, undo)
-            elif d > 0:
-                updates.append(mem.binary_reward(k, x, y, cell=cell))
-            elif d < 0 and undo is not None:
-                updates.append(mem.binary_penalty(k, x_next, undo))
+                mem.remember(move)
+                return updates
+            if d > 0:  # rule 6-3
+                proposals.append(Proposal("6-3", cell, y))
+            elif d < 0 and undo is not None:  # rule 6-4
+                proposals.append(Proposal("6-4", mem.cell(x_next), undo))
             mem.remember(move)
-            return updates
+            return self._propose(k, proposals)
         # the walk goes on where the last move ended; else its level is not known yet
         goes_on = self._track and self.walk_end is not None and np.array_equal(self.walk_end, x)
         hold = self._hold_target(x, d) if goes_on and self._hold else None
@@ -410,25 +412,26 @@ class Learner:
             move = Move(k, x, y, x_next)
             # planned first: an h that is refused leaves the memory as it was
             hindsight = self._hindsight(move, d, cell) if d > 0 else []
-        up = mem.primary(k, x, y, d, cell=cell)
-        if up is not None:
-            updates.append(up)
-        if undo is not None:
-            up = mem.secondary(k, x_next, undo, d)
-            if up is not None:
-                updates.append(up)
+        proposals.append(Proposal("8-6", cell, y, d))  # rule 8-6
+        if undo is not None:  # rule 8-7
+            proposals.append(Proposal("8-7", mem.cell(x_next), undo, -d))
         if hold is not None:
-            up = mem.hold(k, x, hold, d, cell=cell)
-            if up is not None:
-                updates.append(up)
+            proposals.append(Proposal("hold", cell, hold, -d))
         if self._track:
             self._climb(x_next, d, goes_on)
         if hindsight is not None:
-            for c, xj, target, gain in hindsight:
-                up = mem.hindsight(k, xj, target, gain, cell=c)
-                if up is not None:
-                    updates.append(up)
+            proposals += [Proposal("hindsight", c, target, gain)
+                          for c, _, target, gain in hindsight]
             self._extend_path(move, d)
+        return self._propose(k, proposals)
+
+    def _propose(self, k: int, proposals: list[Proposal]) -> list[Update]:
+        """Give the memory each proposal in turn, through its one way in; the changes."""
+        updates = []
+        for proposal in proposals:
+            update = self.memory.propose(k, proposal)
+            if update is not None:
+                updates.append(update)
         return updates
 
     def _hold_target(self, x: FloatArray, d: float) -> FloatArray | None:
@@ -492,9 +495,9 @@ class Learner:
             sizes = [float(np.linalg.norm((mv.x_next - mv.x) / mem.width)) for _, mv in credited]
             credited = salient(credited, sizes, cfg.credit_salience)
         cap = cfg.click_evidence
-        if d > 0:
-            return [mem.binary_reward(k, mv.x, mv.y, share=share, evidence=cap)
-                    for share, mv in credited]
+        if d > 0:  # rule 6-3 for each move the click may be about
+            return self._propose(k, [Proposal("6-3", mem.cell(mv.x), mv.y, share=share,
+                                              evidence=cap) for share, mv in credited])
         eroded = [(mem.cell(mv.x), share * cfg.penalty_erosion) for share, mv in credited
                    if cfg.penalty_erosion > 0 and cap > 0]
         credited = penalised(credited, move, cfg.penalty_credit)
@@ -505,14 +508,15 @@ class Learner:
         updates: list[Update] = []
         for i, (cell, amount) in enumerate(eroded):
             spent = mem.erode(cell, amount) <= 0
-            up = mem.doubt(k, cell, keeps[i]) if spent and keeps else None
-            if up is not None:
-                updates.append(up)
+            if spent and keeps:
+                updates += self._propose(k, [Proposal("doubt", cell, keeps[i], 0.0)])
         if undo is None or not credited:
             return updates
-        return updates + [mem.binary_penalty(k, mv.x_next, target, share=share, evidence=cap)
-                          for (share, mv), target in zip(credited, targets, strict=True)
-                          if target is not None]
+        # rule 6-4 for each move the click may be about
+        return updates + self._propose(k, [
+            Proposal("6-4", mem.cell(mv.x_next), target, share=share, evidence=cap)
+            for (share, mv), target in zip(credited, targets, strict=True)
+            if target is not None])
 
     def _reaches(self, x: FloatArray, y: FloatArray, steps: int, goal: FloatArray) -> bool:
         """Whether ``steps`` steps of ``y`` from ``x`` end in ``goal``'s cell's reach by the

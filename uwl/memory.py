@@ -56,6 +56,32 @@ class Update:
     """``Δrt(x̂)`` after."""
 
 
+COMPARED: frozenset[str] = frozenset({"8-6", "8-7", "hold", "hindsight"})
+"""The rules whose proposal replaces a cell's target only where its gain beats the cell's
+``Δrt(x̂)`` (8-6, 8-7)."""
+CLICKED: frozenset[str] = frozenset({"6-3", "6-4"})
+"""The rules of clicks, whose proposal moves a cell's target its share of the way."""
+
+
+class Proposal(NamedTuple):
+    """A target one rule proposes for one cell: what every rule gives the memory, through
+    its one way in, :meth:`TrainingMemory.propose`."""
+
+    rule: Rule
+    """The rule that proposes it."""
+    cell: tuple[int, ...]
+    """The cell ``x̂``."""
+    target: FloatArray
+    """The proposed ``μt(x̂)``, shape ``(m,)``."""
+    gain: float = 1.0
+    """For a compared rule (:data:`COMPARED`), the gain it would set, ``Δrt(x̂)``,
+    compared with the cell's; for ``"advantage"``, the gain set."""
+    share: float = 1.0
+    """For a click (:data:`CLICKED`), the share of its credit, in (0, 1]."""
+    evidence: float = 0.0
+    """For a click, ``W_max`` of the cell's credit-weighted mean (:mod:`uwl.credit`)."""
+
+
 class Move(NamedTuple):
     """One move the memory keeps for a click that comes late (:meth:`TrainingMemory.credit`)."""
 
@@ -246,6 +272,47 @@ class TrainingMemory:
         except (TypeError, ValueError) as exc:
             raise UwlInputError(f"feedback dR must be a number, got {gain!r}") from exc
 
+    def propose(self, step: int, proposal: Proposal) -> Update | None:
+        """The memory's one way in: take a rule's proposal for a cell, or leave it.
+
+        A compared rule (8-6, 8-7, the hold, hindsight) replaces the target where its
+        gain beats the cell's (:data:`COMPARED`); a click (6-3, 6-4) moves the target its
+        share of the way, or by the cell's evidence; a doubt writes where the cell holds a
+        target whose credit is spent; the advantage rule's target, decided by
+        :mod:`uwl.selection`, is written.
+
+        Parameters
+        ----------
+        step
+            The step ``k``.
+        proposal
+            The rule, the cell and the target it proposes.
+
+        Returns
+        -------
+        Update or None
+            The change, or ``None`` where the proposal was not taken.
+
+        Raises
+        ------
+        UwlInputError
+            On a gain that is not a number, a share outside (0, 1] or a target that is not
+            a finite control; nothing is changed.
+        """
+        rule, cell, target = proposal.rule, proposal.cell, proposal.target
+        if rule in COMPARED:
+            if self._beats(proposal.gain, cell):
+                return self._write(step, cell, rule, target, proposal.gain)
+            return None
+        if rule in CLICKED:
+            return self._click(step, cell, rule, target, proposal.share, proposal.evidence)
+        if rule == "doubt":
+            i = self._index.get(cell)
+            if i is None or self._evidence[i] > 0:
+                return None
+            return self._write(step, cell, rule, target, 0.0)
+        return self._write(step, cell, rule, target, proposal.gain)
+
     def primary(self, step: int, x: FloatArray, y: FloatArray, dR: float,
                 cell: tuple[int, ...] | None = None) -> Update | None:
         """Rule 8-6 (5-6): if ``ΔR > Δrt(x̂)``, then ``μt(x̂) = y`` and ``Δrt(x̂) = ΔR``.
@@ -271,9 +338,7 @@ class TrainingMemory:
             The change, or ``None`` where the gain did not beat the cell's.
         """
         cell = self.cell(x) if cell is None else cell
-        if self._beats(dR, cell):
-            return self._write(step, cell, "8-6", y, dR)
-        return None
+        return self.propose(step, Proposal("8-6", cell, y, dR))
 
     def hindsight(self, step: int, x: FloatArray, target: FloatArray, gain: float,
                   cell: tuple[int, ...] | None = None) -> Update | None:
@@ -306,9 +371,7 @@ class TrainingMemory:
             The change, or ``None`` where the gain did not beat the cell's.
         """
         cell = self.cell(x) if cell is None else cell
-        if self._beats(gain, cell):
-            return self._write(step, cell, "hindsight", target, gain)
-        return None
+        return self.propose(step, Proposal("hindsight", cell, target, gain))
 
     def hold(self, step: int, x: FloatArray, target: FloatArray, dR: float,
              cell: tuple[int, ...] | None = None) -> Update | None:
@@ -339,9 +402,7 @@ class TrainingMemory:
             The change, or ``None`` where the loss did not beat the cell's gain.
         """
         cell = self.cell(x) if cell is None else cell
-        if self._beats(-float(dR), cell):
-            return self._write(step, cell, "hold", target, -float(dR))
-        return None
+        return self.propose(step, Proposal("hold", cell, target, -float(dR)))
 
     def secondary(self, step: int, x_next: FloatArray, target: FloatArray, dR: float,
                   cell: tuple[int, ...] | None = None) -> Update | None:
@@ -370,9 +431,7 @@ class TrainingMemory:
             loss = -dR
         except TypeError as exc:
             raise UwlInputError(f"feedback dR must be a number, got {dR!r}") from exc
-        if self._beats(loss, cell):
-            return self._write(step, cell, "8-7", target, loss)
-        return None
+        return self.propose(step, Proposal("8-7", cell, target, loss))
 
     def binary_reward(self, step: int, x: FloatArray, y: FloatArray,
                       cell: tuple[int, ...] | None = None, share: float = 1.0,
@@ -406,7 +465,9 @@ class TrainingMemory:
             The change: without ``evidence`` the latest click wins, whatever the cell held.
         """
         cell = self.cell(x) if cell is None else cell
-        return self._click(step, cell, "6-3", y, share, evidence)
+        update = self.propose(step, Proposal("6-3", cell, y, share=share, evidence=evidence))
+        assert update is not None  # a click always writes
+        return update
 
     def binary_penalty(self, step: int, x_next: FloatArray, target: FloatArray,
                        cell: tuple[int, ...] | None = None, share: float = 1.0,
@@ -437,7 +498,10 @@ class TrainingMemory:
             The change: without ``evidence`` the latest click wins, whatever the cell held.
         """
         cell = self.cell(x_next) if cell is None else cell
-        return self._click(step, cell, "6-4", target, share, evidence)
+        update = self.propose(step, Proposal("6-4", cell, target, share=share,
+                                             evidence=evidence))
+        assert update is not None  # a click always writes
+        return update
 
     def evidence(self, cell: tuple[int, ...]) -> float:
         """``W(x̂)``, the credit the clicks written into a cell carried (:mod:`uwl.credit`).
@@ -511,10 +575,7 @@ class TrainingMemory:
         Update or None
             The change; ``None`` where the cell holds nothing or still has credit.
         """
-        i = self._index.get(cell)
-        if i is None or self._evidence[i] > 0:
-            return None
-        return self._write(step, cell, "doubt", target, 0.0)
+        return self.propose(step, Proposal("doubt", cell, target, 0.0))
 
     def _click(self, step: int, cell: tuple[int, ...], rule: Rule, target: FloatArray,
                share: float, evidence: float) -> Update:
@@ -631,30 +692,6 @@ class TrainingMemory:
         self._index[cell] = i
         self._size += 1
         return i
-
-    def write(self, step: int, cell: tuple[int, ...], rule: Rule, target: FloatArray,
-              gain: float) -> Update:
-        """Set a cell's target and gain for a rule decided elsewhere (:mod:`uwl.selection`).
-
-        Parameters
-        ----------
-        step
-            The step ``k``.
-        cell
-            The cell ``x̂``.
-        rule
-            The rule that decided it.
-        target
-            ``μt(x̂)``, shape ``(m,)``.
-        gain
-            ``Δrt(x̂)``.
-
-        Returns
-        -------
-        Update
-            The change.
-        """
-        return self._write(step, cell, rule, target, gain)
 
     # -- saving ------------------------------------------------------------------------------
     def to_arrays(self) -> dict[str, NDArray[np.generic]]:

@@ -43,7 +43,7 @@ from numpy.typing import ArrayLike
 
 from uwl.checks import FloatArray
 from uwl.config import LearnerConfig
-from uwl.memory import TrainingMemory, Update
+from uwl.memory import Proposal, TrainingMemory, Update
 
 Cell = tuple[int, ...]
 
@@ -145,7 +145,9 @@ class ContinuousSelection:
         if new is not None and base is not None:
             ceiling = cfg.advantage_ceiling * self.limit
             new = np.clip(np.asarray(new, dtype=np.float64), -ceiling, ceiling)
-            updates.append(memory.write(step, cell, "advantage", new, dR - base))
+            update = memory.propose(step, Proposal("advantage", cell, new, dR - base))
+            assert update is not None  # the advantage rule's target is always written
+            updates.append(update)
         self.baselines[cell] = dR if base is None else base + cfg.advantage_rate * (dR - base)
         return updates
 

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from uwl import UwlInputError
-from uwl.memory import UPDATE_LOG, Move, TrainingMemory, Update
+from uwl.memory import UPDATE_LOG, Move, Proposal, TrainingMemory, Update
 from uwl.scaling import InputScaling
 
 
@@ -375,3 +375,37 @@ def test_a_share_moves_the_target_part_of_the_way() -> None:
     # a cell that held nothing takes the move whole
     up = mem.binary_penalty(2, np.array([55.0, 5.0]), np.array([8.0, 2.0]), share=0.25)
     assert (up.rule, up.cell, up.new_target) == ("6-4", (5, 0), (8.0, 2.0))
+
+
+# -- the one way in ------------------------------------------------------------------------------
+def test_a_compared_proposal_is_taken_only_where_its_gain_beats_the_cells() -> None:
+    mem = small_memory()  # 10 cells of 10 per axis: (15, 15) is in cell (1, 1)
+    cell = mem.cell(np.array([15.0, 15.0]))
+    first = mem.propose(0, Proposal("8-6", cell, np.array([1.0, 2.0]), 0.3))
+    assert first is not None and first.gain == 0.3 and first.old_target is None
+    assert mem.propose(1, Proposal("8-7", cell, np.array([5.0, 5.0]), 0.2)) is None
+    taken = mem.propose(2, Proposal("hold", cell, np.array([0.0, 0.0]), 0.4))
+    assert taken is not None and taken.old_target == (1.0, 2.0) and taken.new_target == (0.0, 0.0)
+
+
+def test_a_click_proposal_moves_the_target_its_share_and_a_doubt_waits_for_spent_credit() -> None:
+    mem = small_memory()
+    cell = mem.cell(np.array([15.0, 15.0]))
+    mem.propose(0, Proposal("6-3", cell, np.array([10.0, 0.0])))
+    half = mem.propose(1, Proposal("6-4", cell, np.array([0.0, 10.0]), share=0.5))
+    assert half is not None and half.new_target == (5.0, 5.0)  # half way from (10, 0)
+    # written without evidence, the cell's credit is 0: a doubt is taken
+    doubt = mem.propose(2, Proposal("doubt", cell, np.zeros(2), 0.0))
+    assert doubt is not None and doubt.rule == "doubt" and doubt.gain == 0.0
+    assert mem.propose(3, Proposal("doubt", mem.cell(np.array([95.0, 95.0])), np.zeros(2),
+                                   0.0)) is None  # an empty cell is not doubted
+
+
+def test_a_refused_proposal_leaves_the_memory_as_it_was() -> None:
+    mem = small_memory()
+    cell = mem.cell(np.array([15.0, 15.0]))
+    with pytest.raises(UwlInputError, match="share must be in"):
+        mem.propose(0, Proposal("6-3", cell, np.ones(2), share=1.5))
+    with pytest.raises(UwlInputError, match="target"):
+        mem.propose(0, Proposal("advantage", cell, np.array([np.nan, 0.0]), 0.1))
+    assert len(mem) == 0 and not mem.updates
