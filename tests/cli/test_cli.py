@@ -165,3 +165,18 @@ def test_a_peak_off_the_map_names_the_file_and_the_peak(
     assert len(err.splitlines()) == 1
     assert str(pref) in err and "peak 2" in err and "outside the map" in err
     assert not (tmp_path / "never").exists()
+
+
+def test_run_takes_a_named_recipe(tmp_path: Path) -> None:
+    from plants.social import SocialPositioning
+    from uwl import Learner
+    from uwl.recipes import recipe
+
+    out = _run(tmp_path, "r", "--no-figures", "--recipe", "set_points", "--system", "A")
+    saved = Learner.load(out / "learner.npz", SocialPositioning("one-peak"))
+    assert saved.config == recipe("set_points").config("A")
+
+
+def test_run_refuses_faithful_with_another_recipe(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["run", "one-peak", "--faithful", "--recipe", "set_points"]) == 2
+    assert "--faithful is --recipe thesis" in capsys.readouterr().err

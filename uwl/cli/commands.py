@@ -26,6 +26,7 @@ from typing import NoReturn
 from uwl.cli.checkout import add_lab_parsers, lab_commands
 from uwl.config import SYSTEMS
 from uwl.errors import UwlInputError
+from uwl.recipes import RECIPES, recipe
 
 
 class _Parser(argparse.ArgumentParser):
@@ -34,6 +35,9 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:
         raise UwlInputError(f"{message} (see {self.prog} --help)")
 
+
+REWARD_RECIPES = sorted(n for n, r in RECIPES.items() if "clicks" not in r.needs)
+"""The recipes ``uwl run`` offers: its teacher is the plant's reward."""
 
 def whole_number(text: str) -> int:
     try:
@@ -142,7 +146,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", type=Path, default=None,
                      help="output folder (default runs/PREFERENCE-SYSTEM-sSEED)")
     run.add_argument("--faithful", action="store_true",
-                     help="the thesis's method as written (plain steps, no probes)")
+                     help="the thesis's method as written (plain steps, no probes): the same "
+                     "as --recipe thesis")
+    run.add_argument("--recipe", choices=REWARD_RECIPES, default=None,
+                     help="a named recipe of uwl.recipes (default: the one the learner picks "
+                     "for a reward, 'default')")
     run.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
 
     bench = sub.add_parser("bench", help="measure steps per second and a run's wall time")
@@ -259,9 +267,12 @@ def _check_run(args: argparse.Namespace) -> None:
 
 def _run(args: argparse.Namespace) -> int:
     from uwl.cli.run import run_social, write_run
-    from uwl.config import LearnerConfig
-
-    config = LearnerConfig.faithful(args.system) if args.faithful else None
+    if args.faithful and args.recipe not in (None, "thesis"):
+        print(f"uwl run: --faithful is --recipe thesis; it cannot go with --recipe "
+              f"{args.recipe}", file=sys.stderr)
+        return 2
+    name = "thesis" if args.faithful else args.recipe
+    config = None if name is None else recipe(name).config(args.system)
     outcome = run_social(args.preference, args.system, args.walks, args.steps, args.seed,
                          config=config, hold=args.hold)
     name = outcome.report["preference"]

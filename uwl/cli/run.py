@@ -70,10 +70,11 @@ def run_social(preference: str, system: System = "AR", walks: int = 40, steps: i
     pref = load_preference(preference)
     plant = SocialPositioning(pref)
     cfg = config if config is not None else LearnerConfig(system=system)
-    learner = Learner(plant, cfg, seed=seed)
+    teacher = RewardTeacher(plant.reward)
+    learner = Learner(plant, cfg, seed=seed, teacher=teacher)
     record = Record()
     with progress(walks, f"{pref.name} {cfg.system}", show_progress) as bar:
-        results = run_walks(learner, plant, RewardTeacher(plant.reward), protocol, seed=seed,
+        results = run_walks(learner, plant, teacher, protocol, seed=seed,
                             record=record, on_walk=lambda _: bar.update(1))
     report = {
         "preference": pref.name,
