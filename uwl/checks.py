@@ -122,6 +122,18 @@ class StateCheck:
         arr = _as_array(value, self.size)
         if arr is not None and _within(arr, self._low, self._high):
             return arr
+        dtype = getattr(value, "dtype", None)
+        if arr is not None and isinstance(dtype, np.dtype) and dtype.kind == "f" \
+                and dtype.itemsize < 8:
+            # a float32 state at the box's edge (a gymnasium env's -1.2) lies just outside
+            # the float64 box: the box as that precision holds it is the bound, then clipped
+            low = self.low.astype(dtype).astype(np.float64)
+            high = self.high.astype(dtype).astype(np.float64)
+            span = np.maximum(high - low, 1.0)
+            if np.all(np.isfinite(arr)) and _within(arr, (low - self.tol * span).tolist(),
+                                                    (high + self.tol * span).tolist()):
+                clipped: FloatArray = np.clip(arr, self.low, self.high)
+                return clipped
         # something is wrong: the full checks say what
         xv = as_vector(name, value, self.size)
         in_box(name, xv, self.low, self.high, self.tol)

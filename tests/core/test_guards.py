@@ -89,3 +89,16 @@ def test_output_refuses_non_finite_states(social: SocialPositioning) -> None:
         learner.output([[np.nan, 0.0]])
     with pytest.raises(UwlInputError, match="numbers"):
         learner.output([["a", "b"]])
+
+
+def test_a_float32_state_at_the_boxs_edge_is_inside_and_clipped_to_it() -> None:
+    from uwl.checks import StateCheck
+
+    check = StateCheck(np.array([-1.2, -0.07]), np.array([0.6, 0.07]))
+    edge = np.array([-1.2, 0.07], dtype=np.float32)  # -1.2000000476837158 as float64
+    assert float(edge[0]) < -1.2
+    assert check("state x", edge).tolist() == [-1.2, 0.07]
+    with pytest.raises(UwlInputError, match="outside the state box"):
+        check("state x", np.array([-1.21, 0.0], dtype=np.float32))
+    with pytest.raises(UwlInputError, match="outside the state box"):
+        check("state x", np.array([float(edge[0]), 0.0]))  # float64 keeps its strict box
