@@ -517,36 +517,69 @@ class LearnerConfig:
                    penalty_erosion=PEOPLE_EROSION, penalty_doubt=True,
                    credit_salience=PEOPLE_SALIENCE, praise_backoff=True, **HINDSIGHT_OFF)
 
-    def to_dict(self) -> dict[str, Any]:
-        """The configuration as plain JSON values.
+    def to_dict(self, version: int | None = None) -> dict[str, Any]:
+        """The configuration as plain JSON values, every field named.
 
-        ``credit_weights`` is left out while it is the thesis's rule, ``(1.0,)``, and so
-        are the later fields of :mod:`uwl.selection`, :mod:`uwl.credit`, probing and the
-        memory (:data:`OMITTED_AT_DEFAULT`) while they are off, at the value they had
-        before they existed (:data:`LEGACY`), so that a configuration reads, and a cache
-        key is, as it did then; :meth:`from_dict` reads a missing field back the same way.
+        Parameters
+        ----------
+        version
+            The format to write (:data:`CONFIG_FORMAT` unless given): the current one
+            names every field and its ``"format"``; format 1, what uwl wrote before the
+            format was named, names no format and leaves out the fields of
+            :data:`FORMAT_1_OMITTED` while they are at what their absence meant
+            (:data:`ABSENT_MEANT`), as a cache key of a stored run holds them
+            (:meth:`cache_key`).
+
+        Returns
+        -------
+        dict
+            Field names and values; :meth:`from_dict` reads either format back as this
+            configuration.
+
+        Raises
+        ------
+        UwlInputError
+            On a format that is not 1 or :data:`CONFIG_FORMAT`.
         """
         data = asdict(self)
-        if self.credit_weights == (1.0,):
-            del data["credit_weights"]
-        for name in OMITTED_AT_DEFAULT:
-            if data[name] == LEGACY[name]:
-                del data[name]
-        return data
+        if version is None or version == CONFIG_FORMAT:
+            return {"format": CONFIG_FORMAT, **data}
+        if version != 1:
+            raise UwlInputError(f"a configuration is written in format 1 or "
+                                f"{CONFIG_FORMAT}, not {version!r}")
+        meant = ABSENT_MEANT[1]
+        return {k: v for k, v in data.items()
+                if not (k in FORMAT_1_OMITTED and v == meant[k])}
+
+    def cache_key(self) -> dict[str, Any]:
+        """The configuration as a stored run's cache key names it: format 1
+        (:meth:`to_dict`), so that the runs stored before the format was named are found.
+
+        A field added after format 1 is named in the key, and so changes every key; one
+        that should not is left out here at its value from before it existed.
+
+        Returns
+        -------
+        dict
+            ``to_dict(KEY_FORMAT)``.
+        """
+        return self.to_dict(KEY_FORMAT)
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> LearnerConfig:
-        """Build a configuration from :meth:`to_dict` output.
+        """Build a configuration from :meth:`to_dict` output, of any format.
 
-        A field the dict does not name takes the value it had before it existed
-        (:data:`LEGACY`) where it has one, so that a configuration stored before uwl's
-        default took hindsight (a checkpoint, a report's ``config``) reads back as the
-        learner it was; any other field takes its default.
+        The dict is first brought to :data:`CONFIG_FORMAT` (:func:`upgrade_config`): a
+        dict that names no ``"format"`` is format 1, whose missing fields meant what
+        :data:`ABSENT_MEANT` says (a checkpoint or a report's ``config`` stored before
+        uwl's default took hindsight reads back as the learner it was). In the current
+        format every missing field takes its default, so
+        ``from_dict({"format": CONFIG_FORMAT, "system": "A"}) == LearnerConfig(system="A")``.
 
         Parameters
         ----------
         data
-            Field names and values.
+            Field names and values, and optionally ``"format"``.
 
         Returns
         -------
@@ -556,13 +589,57 @@ class LearnerConfig:
         Raises
         ------
         UwlInputError
-            On an unknown field or a bad value.
+            On an unknown field or format, or a bad value.
         """
         known = {f.name for f in fields(cls)}
-        unknown = sorted(set(data) - known)
+        unknown = sorted(set(data) - known - {"format"})
         if unknown:
             raise UwlInputError(f"unknown LearnerConfig fields: {', '.join(unknown)}")
-        return cls(**{**LEGACY, **data})
+        current = upgrade_config(data)
+        return cls(**{k: v for k, v in current.items() if k != "format"})
+
+
+CONFIG_FORMAT = 2
+"""The version of :meth:`LearnerConfig.to_dict`'s dict, written in it as ``"format"``.
+Format 2 names every field; format 1 (no ``"format"``) left fields out, and a field it does
+not name meant what :data:`ABSENT_MEANT` says."""
+KEY_FORMAT = 1
+"""The format of :meth:`LearnerConfig.cache_key`: the one the stored runs' keys are in."""
+
+
+def upgrade_config(data: dict[str, Any]) -> dict[str, Any]:
+    """A stored configuration brought to :data:`CONFIG_FORMAT`, one format at a time.
+
+    Each step from format ``v`` names every field that a format-``v`` dict left out with
+    what that meant, :data:`ABSENT_MEANT` ``[v]``; a field missing from a current-format
+    dict then takes its default.
+
+    Parameters
+    ----------
+    data
+        Field names and values; ``"format"``, where named, a format from 1 to
+        :data:`CONFIG_FORMAT` (absent: 1).
+
+    Returns
+    -------
+    dict
+        A new dict, with ``"format": CONFIG_FORMAT``.
+
+    Raises
+    ------
+    UwlInputError
+        On a format that is not one of those.
+    """
+    version = data.get("format", 1)
+    if isinstance(version, bool) or not isinstance(version, int) \
+            or not 1 <= version <= CONFIG_FORMAT:
+        raise UwlInputError(f"configuration format {version!r}, expected 1 to "
+                            f"{CONFIG_FORMAT}")
+    out = dict(data)
+    for v in range(version, CONFIG_FORMAT):
+        out = {**ABSENT_MEANT[v], **out, "format": v + 1}
+    out["format"] = CONFIG_FORMAT
+    return out
 
 
 HINDSIGHT_OFF: dict[str, Any] = {
@@ -588,25 +665,33 @@ each move's size; chosen on seeds 100-159 (of 0, 1 and 2)."""
 PEOPLE_BAND = 0.1
 """``still_band`` of :meth:`LearnerConfig.for_people`, chosen on seeds 100-109 (of 0.1 and
 0.25)."""
-SELECTION_FIELDS: tuple[str, ...] = ("selection", "advantage_rate", "advantage_share",
-                                     "advantage_ceiling", "advantage_undo", "dither",
-                                     "dither_when", "wall_probe", "excursion_growth",
-                                     "excursion_after", "probe_growth", "hold_best",
-                                     "target_limit",
-                                     "loss_probe", "still_band", "secant_step")
-"""The fields of :mod:`uwl.selection` and the later opt-in fields of probing and the
-memory, left out of :meth:`LearnerConfig.to_dict` at their defaults."""
-CREDIT_FIELDS: tuple[str, ...] = ("click_evidence", "penalty_credit", "credit_move",
-                                  "penalty_erosion", "penalty_doubt", "credit_salience",
-                                  "praise_backoff")
-"""The fields of :mod:`uwl.credit` and ``credit_move``, left out of
-:meth:`LearnerConfig.to_dict` at their defaults."""
-OMITTED_AT_DEFAULT: tuple[str, ...] = SELECTION_FIELDS + CREDIT_FIELDS
-"""The fields :meth:`LearnerConfig.to_dict` leaves out while off (:data:`LEGACY`), so that a
-configuration reads, and a cache key is, as it was before they existed."""
-LEGACY: dict[str, Any] = {
-    **{f.name: f.default for f in fields(LearnerConfig) if f.name in OMITTED_AT_DEFAULT},
-    **HINDSIGHT_OFF}
-"""The value each later field had before it existed, where that is not its default now:
-the omitted fields' off values and :data:`HINDSIGHT_OFF`. :meth:`LearnerConfig.from_dict`
-gives a field its value here when a stored configuration does not name it."""
+ABSENT_MEANT: dict[int, dict[str, Any]] = {
+    1: {
+        # the fields of uwl.selection and the later opt-in fields of probing and the
+        # memory, which format 1 left out while they were off
+        "selection": "thesis", "advantage_rate": 0.2, "advantage_share": 0.3,
+        "advantage_ceiling": 1.0, "advantage_undo": False, "dither": 0.0,
+        "dither_when": "always", "excursion_after": 0, "probe_growth": 0, "still_band": 0.0,
+        # the fields of uwl.credit and credit_move, left out while off
+        "credit_weights": (1.0,), "click_evidence": 0.0, "penalty_credit": "window",
+        "credit_move": "applied", "penalty_erosion": 0.0, "penalty_doubt": False,
+        "credit_salience": 0.0, "praise_backoff": False,
+        # hindsight and the rules that came with it, off: a format-1 dict stored before
+        # they existed names none of them (HINDSIGHT_OFF, frozen as it was then)
+        "hindsight": 0, "probe_steps": 1, "probe_block": 1, "quiet_per_walk": False,
+        "wall_probe": False, "excursion_growth": False, "hold_best": False,
+        "loss_probe": False, "target_limit": 1.0, "slope_floor": 0.0, "secant_step": False,
+    },
+}
+"""Per old format ``v``, what a field a format-``v`` dict does not name meant: the value it
+had before it existed. :func:`upgrade_config` fills them in; a new format that adds a
+field whose absence from older dicts did not mean its default adds an entry here."""
+FORMAT_1_OMITTED: tuple[str, ...] = (
+    "credit_weights", "selection", "advantage_rate", "advantage_share", "advantage_ceiling",
+    "advantage_undo", "dither", "dither_when", "wall_probe", "excursion_growth",
+    "excursion_after", "probe_growth", "hold_best", "target_limit", "loss_probe",
+    "still_band", "secant_step", "click_evidence", "penalty_credit", "credit_move",
+    "penalty_erosion", "penalty_doubt", "credit_salience", "praise_backoff")
+"""The fields format 1 left out while they were at what their absence meant
+(:data:`ABSENT_MEANT` ``[1]``), so that its keys read as they did before the fields
+existed; every other field it named."""

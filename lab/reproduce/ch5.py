@@ -88,7 +88,7 @@ def run_seed(seed: int, out: Path, budget: Budget, variant: Variant) -> dict[str
     plant = SocialPositioning(PREFERENCE)
     cfg = learner_config(variant, "A")
     folder = seed_dir(out, seed)
-    key = {"protocol": "ch5-one-peak", "variant": variant, "config": cfg.to_dict(),
+    key = {"protocol": "ch5-one-peak", "variant": variant, "config": cfg.cache_key(),
            "budget": budget.to_json(), "seed": seed}
     hit = cached_seed(folder, key)
     if hit is not None:
@@ -134,7 +134,7 @@ def run_seed(seed: int, out: Path, budget: Budget, variant: Variant) -> dict[str
         "seed": seed,
         "protocol": {"walks": budget.walks, "steps": budget.steps,
                      "slope_starts": budget.slope_starts, "hold": budget.hold},
-        "config": cfg.to_dict(),
+        "config": cfg.cache_key(),
         "walks": walks_json(results, "one-peak"),
         "summary": walk_summary(results),
         "measurements": measurements,
@@ -218,7 +218,7 @@ def run(options: ReproduceOptions, variant: Variant = "thesis") -> dict[str, Any
     ]
     return {
         "variant": variant,
-        "config": learner_config(variant, "A").to_dict(),
+        "config": learner_config(variant, "A").cache_key(),
         "budget": budget.to_json(),
         "metrics": metrics,
         "seeds_with_success_at_least_0.95": seeds_at_095,

@@ -127,7 +127,7 @@ def corridor_seed(seed: int, out: Path, budget: Budget, variant: Variant, system
     both = whole_map_plant()
     cfg = learner_config(variant, system)
     folder = seed_dir(out, seed)
-    key = {"protocol": f"corridor-{system}", "variant": variant, "config": cfg.to_dict(),
+    key = {"protocol": f"corridor-{system}", "variant": variant, "config": cfg.cache_key(),
            "budget": budget.to_json(), "seed": seed}
     hit = cached_seed(folder, key)
     if hit is not None:
@@ -181,7 +181,7 @@ def corridor_seed(seed: int, out: Path, budget: Budget, variant: Variant, system
                                 {"name": "lower", "preference": LOWER,
                                  "walks": [budget.walks + 1, len(results)],
                                  "start_seed": seed + LOWER_SEED_OFFSET}]},
-        "config": cfg.to_dict(),
+        "config": cfg.cache_key(),
         "walks": walks_json(first, "upper") + walks_json(second, "lower"),
         "summary": walk_summary(results),
         "measurements": {k: v for k, v in metrics.items() if k != "success"},
@@ -285,7 +285,7 @@ def run_corridor(options: ReproduceOptions, system: System, variant: Variant = "
     return {
         "variant": variant,
         "system": system,
-        "config": learner_config(variant, system).to_dict(),
+        "config": learner_config(variant, system).cache_key(),
         "budget": budget.to_json(),
         "lower_seed_offset": LOWER_SEED_OFFSET,
         "near_goal_reward": NEAR_GOAL,
@@ -396,7 +396,7 @@ def corridor_state(corridor_out: Path, seed: int, budget: Budget, variant: Varia
     protocol = report.get("protocol", {})
     phases = protocol.get("phases", [{}])
     if (report.get("variant") != variant or report.get("seed") != seed
-            or report.get("config") != learner_config(variant, "A").to_dict()
+            or report.get("config") != learner_config(variant, "A").cache_key()
             or protocol.get("steps") != budget.steps or protocol.get("hold") != budget.hold
             or phases[0].get("walks") != [1, budget.walks] or not checkpoint.is_file()):
         return None
@@ -415,7 +415,7 @@ def single_walk_seed(seed: int, out: Path, budget: Budget, variant: Variant
     upper, lower = SocialPositioning(UPPER), SocialPositioning(LOWER)
     folder = seed_dir(out, seed)
     key = {"protocol": "single-walk", "variant": variant,
-           "config": learner_config(variant, "A").to_dict(), "budget": budget.to_json(),
+           "config": learner_config(variant, "A").cache_key(), "budget": budget.to_json(),
            "seed": seed}
     hit = cached_seed(folder, key)
     if hit is not None:
@@ -468,7 +468,7 @@ def single_walk_seed(seed: int, out: Path, budget: Budget, variant: Variant
                                      "steps": budget.steps, "systems": list(SYSTEMS),
                                      "walk_index": {s: budget.walks + 1 + i
                                                     for i, s in enumerate(SYSTEMS)}}},
-        "config": cfg.to_dict(),
+        "config": cfg.cache_key(),
         "walks": walks_json(first, "upper"),
         "summary": walk_summary(first),
         "upper_walks_from": "ch6-corridor-a" if reused is not None else "this run",
@@ -585,7 +585,7 @@ def run_single_walk(options: ReproduceOptions, variant: Variant = "thesis") -> d
     ]
     return {
         "variant": variant,
-        "config": learner_config(variant, "A").to_dict(),
+        "config": learner_config(variant, "A").cache_key(),
         "budget": budget.to_json(),
         "start_mm": list(SINGLE_START_MM),
         "metrics": {"upper_success_rate_from_walk_2": spread(

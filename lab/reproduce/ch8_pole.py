@@ -557,7 +557,7 @@ def part_key(part: str, quick: bool) -> dict[str, Any]:
         raise UwlInputError(f"unknown part {part!r}")
     run = runs["AR" if part == "AR-track" else part]
     key = {**base, "budget": QUICK_BUDGET if quick else UWL_BUDGET,
-           "config": run.config.to_dict(), "variant": 4 if part == "AR-track" else run.variant,
+           "config": run.config.cache_key(), "variant": 4 if part == "AR-track" else run.variant,
            "stop": STOP_RULE}
     if run.reward != "8-10":
         key.update({"reward": run.reward, "scale": LYAPUNOV_SCALE})

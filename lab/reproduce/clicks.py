@@ -292,7 +292,7 @@ def run_seed(seed: int, out: Path, budget: Budget, variant: Variant) -> dict[str
     """One seed: the three phases; writes ``OUT/seed-S/``."""
     cfg = learner_config(variant, "AR", binary=True)
     folder = seed_dir(out, seed)
-    key = {"protocol": "clicks", "variant": variant, "config": cfg.to_dict(),
+    key = {"protocol": "clicks", "variant": variant, "config": cfg.cache_key(),
            "budget": budget.to_json(), "seed": seed, "person": PERSON}
     hit = cached_seed(folder, key)
     if hit is not None:
@@ -322,7 +322,7 @@ def run_seed(seed: int, out: Path, budget: Budget, variant: Variant) -> dict[str
                      "phases": [{"name": r.name, "goal_mm": list(r.goal),
                                  "keep_out_mm": r.keep_out,
                                  "from_previous_state": CONTINUES[r.name]} for r in ROUTES]},
-        "config": cfg.to_dict(),
+        "config": cfg.cache_key(),
         "walks": walks,
         "summary": {name: {k: v for k, v in p.items() if k not in ("walks", "route")}
                     for name, p in phases.items()},
@@ -395,7 +395,7 @@ def run(options: ReproduceOptions, variant: Variant = "thesis") -> dict[str, Any
     ]
     return {
         "variant": variant,
-        "config": learner_config(variant, "AR", binary=True).to_dict(),
+        "config": learner_config(variant, "AR", binary=True).cache_key(),
         "budget": budget.to_json(),
         **PERSON,
         "metrics": phases,

@@ -114,7 +114,7 @@ def _plant(name: str, inverse: bool = True) -> SocialPositioning:
 def run_seed(seed: int, out: Path, budget: Budget) -> dict[str, Any]:
     """One seed: every run of :data:`RUNS` and the oracles."""
     folder = seed_dir(out, seed)
-    key = {"protocol": "every-seed", "config": LearnerConfig().to_dict(),
+    key = {"protocol": "every-seed", "config": LearnerConfig().cache_key(),
            "budget": budget.to_json(), "seed": seed, "runs": list(RUNS)}
     hit = cached_seed(folder, key)
     if hit is not None:
@@ -157,7 +157,7 @@ def run_preference(index: int, out: Path, budget: Budget) -> dict[str, Any]:
     pref = preference(index, budget)
     folder = out / "preferences" / f"random-{index:02d}"
     key = {"protocol": "every-seed/preference",
-           "config": LearnerConfig().to_dict(),
+           "config": LearnerConfig().cache_key(),
            "budget": budget.to_json(), "index": index}
     hit = cached_seed(folder, key)
     if hit is not None:
@@ -264,7 +264,7 @@ def run(options: ReproduceOptions) -> dict[str, Any]:
     return {
         "budget": budget.to_json(),
         "seeds": list(seeds),
-        "config": LearnerConfig().to_dict(),
+        "config": LearnerConfig().cache_key(),
         "targets": TARGETS,
         "table": table,
         "preferences": prefs,

@@ -498,7 +498,7 @@ def summarise(options: ReproduceOptions, budget: Budget, per_seed: list[dict[str
     """
     half = budget.walks // 2
     summary: dict[str, Any] = {"budget": budget.to_json(), "comment_rate": COMMENT_RATE,
-                               "wrong": WRONG, "learner": LEARNER.to_dict()}
+                               "wrong": WRONG, "learner": LEARNER.cache_key()}
     curves: dict[str, Any] = {}
     for kind in PLANTS:
         arms: dict[str, Any] = {}

@@ -171,7 +171,7 @@ def method_settings(method: str) -> list[Any]:
     learner's configuration for uwl, the baseline's for TAMER and COACH (the cache key)."""
     plant = SocialPositioning("one-peak")
     if method in ("uwl", "uwl-thesis"):
-        return [learner_config(method, plant, s).to_dict() for s in PEOPLE]
+        return [learner_config(method, plant, s).cache_key() for s in PEOPLE]
     if method == "tamer":
         return [TamerConfig().to_dict()]
     return [CoachConfig().to_dict()]

@@ -116,8 +116,8 @@ def test_the_round_trip_keeps_each_cells_credit() -> None:
 
 
 def test_config_checks_and_leaves_the_defaults_out() -> None:
-    assert "click_evidence" not in LearnerConfig().to_dict()
-    assert "penalty_credit" not in LearnerConfig().to_dict()
+    assert "click_evidence" not in LearnerConfig().cache_key()
+    assert "penalty_credit" not in LearnerConfig().cache_key()
     cfg = LearnerConfig(binary_feedback=True, click_evidence=5.0, penalty_credit="heard")
     assert LearnerConfig.from_dict(cfg.to_dict()) == cfg
     with pytest.raises(UwlInputError, match="click_evidence"):
@@ -177,7 +177,7 @@ def test_a_penalty_erodes_the_credited_cells_without_teaching_them() -> None:
     assert learner.memory.target(cell_b).tolist() == [100.0, 0.0]
     with pytest.raises(UwlInputError, match="penalty_erosion"):
         LearnerConfig(penalty_erosion=-1.0)
-    assert "penalty_erosion" not in LearnerConfig().to_dict()
+    assert "penalty_erosion" not in LearnerConfig().cache_key()
 
 
 @settings(max_examples=40, deadline=None)
@@ -262,4 +262,4 @@ def test_doubt_needs_erosion_and_evidence() -> None:
                 {"penalty_erosion": 1.0, "click_evidence": 0.0}):
         with pytest.raises(UwlInputError, match="penalty_doubt needs"):
             LearnerConfig(penalty_doubt=True, **bad)  # type: ignore[arg-type]
-    assert "penalty_doubt" not in LearnerConfig().to_dict()
+    assert "penalty_doubt" not in LearnerConfig().cache_key()

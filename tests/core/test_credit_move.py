@@ -154,7 +154,7 @@ def test_a_bad_state_leaves_the_learner_as_it_was() -> None:
 
 
 def test_the_field_round_trips_and_is_left_out_at_its_default() -> None:
-    assert "credit_move" not in plain_config().to_dict()
+    assert "credit_move" not in plain_config().cache_key()
     cfg = plain_config(credit_move="realised")
     assert cfg.to_dict()["credit_move"] == "realised"
     assert LearnerConfig.from_dict(cfg.to_dict()) == cfg

@@ -86,7 +86,7 @@ def test_a_late_click_after_a_probe_and_a_creep_teaches_the_probe() -> None:
 
 
 def test_config_checks_and_leaves_the_default_out() -> None:
-    assert "credit_salience" not in LearnerConfig().to_dict()
+    assert "credit_salience" not in LearnerConfig().cache_key()
     cfg = LearnerConfig(binary_feedback=True, credit_salience=1.0)
     assert LearnerConfig.from_dict(cfg.to_dict()) == cfg
     for bad in (-1.0, float("nan"), float("inf")):

@@ -195,7 +195,7 @@ def test_excursion_after_is_a_whole_number_of_rounds() -> None:
     for bad in (-1, 1.5, True):
         with pytest.raises(UwlInputError, match="excursion_after"):
             LearnerConfig(excursion_after=bad)  # type: ignore[arg-type]
-    assert "excursion_after" not in LearnerConfig().to_dict()
+    assert "excursion_after" not in LearnerConfig().cache_key()
     assert LearnerConfig.with_hindsight().excursion_after == 0
 
 
@@ -216,5 +216,5 @@ def test_probes_double_where_rounds_keep_finding_nothing() -> None:
     for bad in (-1, 2.5, False):
         with pytest.raises(UwlInputError, match="probe_growth"):
             LearnerConfig(probe_growth=bad)  # type: ignore[arg-type]
-    assert "probe_growth" not in LearnerConfig().to_dict()
+    assert "probe_growth" not in LearnerConfig().cache_key()
     assert LearnerConfig.with_hindsight().probe_growth == 0

@@ -548,8 +548,8 @@ def test_credit_weights_default_to_the_thesis_rule() -> None:
     assert LearnerConfig().credit_weights == (1.0,)
     assert LearnerConfig.faithful().credit_weights == (1.0,)
     assert LearnerConfig.from_dict({"credit_weights": [0.5, 1]}).credit_weights == (0.5, 1.0)
-    # left out of the dictionary at the thesis's rule, so older reports read the same
-    assert "credit_weights" not in LearnerConfig().to_dict()
+    # left out of the cache key at the thesis's rule, so older reports' keys stay the same
+    assert "credit_weights" not in LearnerConfig().cache_key()
     late = LearnerConfig(credit_weights=(0.0, 1.0, 1.0))
     assert LearnerConfig.from_dict(late.to_dict()) == late
     for bad in ((), (0.0, 0.0), (1.0, -0.5), (math.nan,)):

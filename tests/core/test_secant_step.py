@@ -97,7 +97,7 @@ def test_the_default_sizes_its_steps_by_the_secant() -> None:
 
 
 def test_a_config_without_it_reads_as_it_did_before_the_field() -> None:
-    assert "secant_step" not in LearnerConfig.without_hindsight().to_dict()
+    assert "secant_step" not in LearnerConfig.without_hindsight().cache_key()
     assert LearnerConfig().to_dict()["secant_step"] is True
     cfg = LearnerConfig(secant_step=False)
     assert LearnerConfig.from_dict(cfg.to_dict()) == cfg

@@ -127,10 +127,10 @@ def test_config_refuses_bad_selection(kwargs: dict[str, object]) -> None:
         LearnerConfig(**kwargs)  # type: ignore[arg-type]
 
 
-def test_to_dict_leaves_out_the_defaults() -> None:
-    assert "selection" not in LearnerConfig().to_dict()
+def test_the_cache_key_leaves_out_the_defaults() -> None:
+    assert "selection" not in LearnerConfig().cache_key()
     cfg = LearnerConfig(selection="advantage", dither=0.1)
-    data = cfg.to_dict()
+    data = cfg.cache_key()
     assert data["selection"] == "advantage" and data["dither"] == 0.1
     assert "advantage_rate" not in data
     assert LearnerConfig.from_dict(data) == cfg

@@ -47,7 +47,7 @@ def test_the_results_example_has_the_files_keys_and_the_commands_defaults(
     # the example is of `uwl run one-peak`: its protocol and configuration are the defaults
     assert shown["protocol"] == {"walks": 40, "steps": 400, "slope_starts": 3, "hold": 20}
     assert shown["preference"] == "one-peak" and shown["seed"] == 0
-    defaults = LearnerConfig().to_dict()
+    defaults = LearnerConfig().cache_key()
     assert all(defaults[k] == v for k, v in shown["config"].items() if k != "...")
     assert written["config"] == defaults
 

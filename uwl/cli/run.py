@@ -81,7 +81,7 @@ def run_social(preference: str, system: System = "AR", walks: int = 40, steps: i
         "seed": seed,
         "protocol": {"walks": walks, "steps": steps, "slope_starts": protocol.slope_starts,
                      "hold": protocol.hold},
-        "config": cfg.to_dict(),
+        "config": cfg.cache_key(),
         "walks": [r.to_json(unit="_mm") for r in results],
         "summary": summary(results),
     }
