@@ -27,7 +27,7 @@ import torch
 
 from uwl.archive import read_archive
 from uwl.checks import FloatArray
-from uwl.config import LearnerConfig
+from uwl.config import LearnerConfig, upgrade_config
 from uwl.errors import UwlInputError
 from uwl.memory import Move, TrainingMemory
 from uwl.network import AxisNetworks
@@ -39,10 +39,11 @@ from uwl.teacher import Teacher
 from uwl.threads import Visit
 
 META_KEY = "__meta_json__"
-CHECKPOINT_FORMAT = 3
+CHECKPOINT_FORMAT = 4
 """The version of the learner's checkpoint: its header keys and array names. Format 3
-added the plant's reward fingerprint and the teacher's state; older files are brought up
-to date on loading by :data:`UPGRADES`."""
+added the plant's reward fingerprint and the teacher's state; format 4 keeps the prober's
+state as the prober gives it (:meth:`uwl.probing.Prober.state`) and the configuration in
+its current format. Older files are brought up to date on loading by :data:`UPGRADES`."""
 
 
 def _umask() -> int:
@@ -194,7 +195,7 @@ def learner_state(learner: Checkpointed, teacher: Teacher | None = None) -> Stat
     State
         The JSON header and the arrays; the learner's own arrays are copied.
     """
-    plant, prober = learner.plant, learner.prober
+    plant = learner.plant
     meta: dict[str, Any] = {
         "format": CHECKPOINT_FORMAT,
         "plant": type(plant).__name__,
@@ -208,21 +209,10 @@ def learner_state(learner: Checkpointed, teacher: Teacher | None = None) -> Stat
         "config": learner.config.to_dict(),
         "seed": learner.seed,
         "step": learner.step,
-        "quiet": prober.quiet,
-        "probing": None if prober.probing is None else list(prober.probing),
-        "probe_turn": prober.turn,
-        "probe_held": None if prober.held is None else prober.held.tolist(),
-        "probe_remaining": prober.remaining,
-        "probe_lost": prober.lost,
-        "probe_from_below": prober.from_below,
-        "probe_fails": _counts_out(prober.fails),
-        "probe_content": _counts_out(prober.content),
-        "probe_walled": None if prober.walled is None else list(prober.walled),
-        "probe_origin": None if prober.origin is None else list(prober.origin),
+        "prober": learner.prober.state(),
         "walk_level": learner.level,
         "walk_best": learner.best,
         "walk_last": None if learner.walk_end is None else learner.walk_end.tolist(),
-        "rng": prober.rng.bit_generator.state,
         "window_steps": [visit.step for visit in learner.window],
         "path_steps": [move.step for move, _ in learner.path],
         "path_feedback": [d for _, d in learner.path],
@@ -251,8 +241,41 @@ def _upgrade_2(meta: dict[str, Any], arrays: dict[str, np.ndarray]) -> State:
     return {**meta, "format": 3, "plant_reward": None, "teacher": None}, arrays
 
 
+PROBER_KEYS_3 = {"quiet": "quiet", "probing": "probing", "probe_turn": "turn",
+                 "probe_held": "held", "probe_remaining": "remaining",
+                 "probe_origin": "origin", "probe_walled": "walled", "probe_lost": "lost",
+                 "probe_from_below": "from_below", "probe_fails": "fails",
+                 "probe_content": "content", "rng": "rng"}
+"""Format 3's header keys of the prober's state, and their names in the prober's own."""
+PROBER_ABSENT_3: dict[str, Any] = {
+    "probe_held": None, "probe_remaining": 0, "probe_origin": None, "probe_walled": None,
+    "probe_lost": True, "probe_from_below": False, "probe_content": []}
+"""What a format-3 key of the prober's state that a file lacks meant: the file was
+written before the prober kept it (excursions, wall probes, loss probes, praise)."""
+
+
+def _upgrade_3(meta: dict[str, Any], arrays: dict[str, np.ndarray]) -> State:
+    # format 3 kept the prober's fields flat in the header, without "below", which the
+    # prober took from the walk's level and best; a key it lacks was not kept yet
+    old = {**PROBER_ABSENT_3, **meta}
+    prober = {new: old[key] for key, new in PROBER_KEYS_3.items() if key in old}
+    level, best = old.get("walk_level", 0.0), old.get("walk_best", 0.0)
+    if _number(level) and _number(best):
+        prober["below"] = below_best(float(level), float(best))
+    rest = {k: v for k, v in meta.items() if k not in PROBER_KEYS_3}
+    config = meta.get("config")
+    if isinstance(config, dict):  # format 1's, each field it left out named as it meant
+        config = upgrade_config(config, 1)
+    return {**rest, "format": 4, "prober": prober, "config": config}, arrays
+
+
+def _number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
 UPGRADES: dict[int, Callable[[dict[str, Any], dict[str, np.ndarray]], State]] = {
     2: _upgrade_2,
+    3: _upgrade_3,
 }
 """How a checkpoint of an older format is brought to the next one: ``UPGRADES[v]`` takes a
 format-``v`` content to format ``v + 1``. A change of the format adds one entry here, so
@@ -284,7 +307,10 @@ def upgrade(meta: dict[str, Any], arrays: dict[str, np.ndarray], source: str) ->
         if not isinstance(version, int) or isinstance(version, bool) or version not in UPGRADES:
             raise UwlInputError(f"{source}: checkpoint format {version!r}, expected one of "
                                 f"{sorted(UPGRADES)} or {CHECKPOINT_FORMAT}")
-        meta, arrays = UPGRADES[version](meta, arrays)
+        try:
+            meta, arrays = UPGRADES[version](meta, arrays)
+        except UwlInputError as exc:
+            raise UwlInputError(f"{source}: {exc}") from exc
         version = meta["format"]
     return meta, arrays
 
@@ -398,14 +424,8 @@ def check_content(meta: dict[str, Any], arrays: dict[str, np.ndarray],
     m = _whole("m", meta.get("m"), 1)
     step = _whole("step", meta.get("step"))
     _whole("seed", meta.get("seed"))
-    _whole("quiet", meta.get("quiet"))
-    _whole("probe_turn", meta.get("probe_turn"))
-    for key in ("probe_walled", "probe_origin"):
-        block = meta.get(key)
-        if block is not None and (not isinstance(block, list) or len(block) != n):
-            raise UwlInputError(f"{key} is {block!r}, expected null or {n} indices")
-        for v in block or []:
-            _whole(f"a {key} index", v)
+    if not isinstance(meta.get("prober"), dict):
+        raise UwlInputError(f"prober is {meta.get('prober')!r}, expected the prober's state")
     for key in ("walk_level", "walk_best"):
         v = meta.get(key, 0.0)
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
@@ -523,50 +543,23 @@ def restore_learner(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: 
         raise UwlInputError(f"{source}: not a whole learner checkpoint ({what})") from exc
 
 
-def _counts_out(counts: dict[tuple[int, ...], int]) -> list[list[int]]:
-    """Per-cell counts as JSON rows: the cell's indices, then the count."""
-    return [[*cell, n] for cell, n in counts.items()]
-
-
-def _counts_in(rows: list[list[int]]) -> dict[tuple[int, ...], int]:
-    """The per-cell counts that :func:`_counts_out` wrote."""
-    return {tuple(int(v) for v in row[:-1]): int(row[-1]) for row in rows}
-
-
 def _restore(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: Plant,
              config: LearnerConfig, build: Build[L]) -> L:
     learner = build(plant, config, seed=int(meta["seed"]), resolution=meta["resolution"])
-    memory, networks, prober = learner.memory, learner.networks, learner.prober
-    networks.load({k: arrays[f"net_{k}"] for k in ("W1", "b1", "W2", "b2")})
-    for k, v in networks.velocity.items():
-        if f"vel_{k}" in arrays:
-            v[...] = arrays[f"vel_{k}"]
+    memory, networks = learner.memory, learner.networks
+    names = ("W1", "b1", "W2", "b2")
+    networks.load({k: arrays[f"net_{k}"] for k in names},
+                  {k: arrays[f"vel_{k}"] for k in names if f"vel_{k}" in arrays})
     memory.load_arrays({k[4:]: v for k, v in arrays.items() if k.startswith("mem_")})
     cells = memory.cells()
     if len(cells) and (np.any(cells < 0) or np.any(cells >= memory.resolution)):
         raise ValueError("memory cells outside the grid")
     learner.step = int(meta["step"])
-    prober.quiet = int(meta["quiet"])
-    probing = meta["probing"]
-    prober.probing = None if probing is None else tuple(int(v) for v in probing)
-    prober.turn = int(meta["probe_turn"])
-    held = meta.get("probe_held")  # a checkpoint from before excursions holds none
-    prober.held = None if held is None else np.array(held, dtype=np.float64)
-    prober.remaining = int(meta.get("probe_remaining", 0))
-    prober.lost = bool(meta.get("probe_lost", True))
-    prober.from_below = bool(meta.get("probe_from_below", False))  # before loss probes
     learner.level = float(meta.get("walk_level", 0.0))  # before hold_best: a new walk
     learner.best = float(meta.get("walk_best", 0.0))
-    learner.prober.below = below_best(learner.level, learner.best)
     last = meta.get("walk_last")
     learner.walk_end = None if last is None else np.array(last, dtype=np.float64)
-    walled = meta.get("probe_walled")  # a checkpoint from before wall probes holds none
-    prober.walled = None if walled is None else tuple(int(v) for v in walled)
-    origin = meta.get("probe_origin")
-    prober.origin = None if origin is None else tuple(int(v) for v in origin)
-    prober.fails = _counts_in(meta["probe_fails"])
-    prober.content = _counts_in(meta.get("probe_content", []))  # none before praise
-    prober.rng.bit_generator.state = meta["rng"]
+    learner.prober.load(meta["prober"])
     if learner.selection is not None and "selection" in meta:
         learner.selection.load(meta["selection"])
     learner.generator.set_state(torch.from_numpy(arrays["torch_rng"].astype(np.uint8)))

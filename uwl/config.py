@@ -518,7 +518,7 @@ class LearnerConfig:
                    credit_salience=PEOPLE_SALIENCE, praise_backoff=True, **HINDSIGHT_OFF)
 
     def to_dict(self, version: int | None = None) -> dict[str, Any]:
-        """The configuration as plain JSON values, every field named.
+        """The configuration as plain JSON values.
 
         Parameters
         ----------
@@ -533,8 +533,8 @@ class LearnerConfig:
         Returns
         -------
         dict
-            Field names and values; :meth:`from_dict` reads either format back as this
-            configuration.
+            Field names and values; :meth:`from_dict` reads them back as this
+            configuration (format 1 with ``version=1``).
 
         Raises
         ------
@@ -566,25 +566,31 @@ class LearnerConfig:
         return self.to_dict(KEY_FORMAT)
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> LearnerConfig:
-        """Build a configuration from :meth:`to_dict` output, of any format.
+    def from_dict(cls, data: dict[str, Any], version: int | None = None) -> LearnerConfig:
+        """Build a configuration from :meth:`to_dict` output.
 
-        The dict is first brought to :data:`CONFIG_FORMAT` (:func:`upgrade_config`): a
-        dict that names no ``"format"`` is format 1, whose missing fields meant what
-        :data:`ABSENT_MEANT` says (a checkpoint or a report's ``config`` stored before
-        uwl's default took hindsight reads back as the learner it was). In the current
-        format every missing field takes its default, so
-        ``from_dict({"format": CONFIG_FORMAT, "system": "A"}) == LearnerConfig(system="A")``.
+        Every field the dict does not name takes its default, so
+        ``from_dict({"system": "A"}) == LearnerConfig(system="A")``. A dict written in an
+        older format is read as it meant only where that format is named, in the dict's
+        ``"format"`` or as ``version`` (as python-control's ``use_legacy_defaults`` names
+        the release whose defaults it wants): :func:`upgrade_config` then gives each field
+        that format left out what its absence meant (:data:`ABSENT_MEANT`), so that, say,
+        a configuration uwl stored before its default took hindsight reads back as the
+        learner it was.
 
         Parameters
         ----------
         data
             Field names and values, and optionally ``"format"``.
+        version
+            The format of a dict that names none: 1 for what uwl wrote before the format
+            was named (a checkpoint of format 3 or older, a stored run's cache key);
+            :data:`CONFIG_FORMAT` unless given.
 
         Returns
         -------
         LearnerConfig
-            The configuration, validated as any is.
+            The configuration.
 
         Raises
         ------
@@ -595,19 +601,20 @@ class LearnerConfig:
         unknown = sorted(set(data) - known - {"format"})
         if unknown:
             raise UwlInputError(f"unknown LearnerConfig fields: {', '.join(unknown)}")
-        current = upgrade_config(data)
+        current = upgrade_config(data, version)
         return cls(**{k: v for k, v in current.items() if k != "format"})
-
 
 CONFIG_FORMAT = 2
 """The version of :meth:`LearnerConfig.to_dict`'s dict, written in it as ``"format"``.
-Format 2 names every field; format 1 (no ``"format"``) left fields out, and a field it does
-not name meant what :data:`ABSENT_MEANT` says."""
+Format 2 names every field, and a field a dict does not name takes its default; format 1
+(what uwl wrote before the format was named, without ``"format"``) left fields out, and a
+field it does not name meant what :data:`ABSENT_MEANT` says: it is read so where it is
+named, ``LearnerConfig.from_dict(data, version=1)``."""
 KEY_FORMAT = 1
 """The format of :meth:`LearnerConfig.cache_key`: the one the stored runs' keys are in."""
 
 
-def upgrade_config(data: dict[str, Any]) -> dict[str, Any]:
+def upgrade_config(data: dict[str, Any], version: int | None = None) -> dict[str, Any]:
     """A stored configuration brought to :data:`CONFIG_FORMAT`, one format at a time.
 
     Each step from format ``v`` names every field that a format-``v`` dict left out with
@@ -618,7 +625,10 @@ def upgrade_config(data: dict[str, Any]) -> dict[str, Any]:
     ----------
     data
         Field names and values; ``"format"``, where named, a format from 1 to
-        :data:`CONFIG_FORMAT` (absent: 1).
+        :data:`CONFIG_FORMAT`.
+    version
+        The format of a dict that names none (:data:`CONFIG_FORMAT` unless given); a dict
+        that names one must name this one.
 
     Returns
     -------
@@ -628,19 +638,21 @@ def upgrade_config(data: dict[str, Any]) -> dict[str, Any]:
     Raises
     ------
     UwlInputError
-        On a format that is not one of those.
+        On a format that is not one of those, or a dict whose format is not ``version``.
     """
-    version = data.get("format", 1)
-    if isinstance(version, bool) or not isinstance(version, int) \
-            or not 1 <= version <= CONFIG_FORMAT:
-        raise UwlInputError(f"configuration format {version!r}, expected 1 to "
-                            f"{CONFIG_FORMAT}")
+    given = CONFIG_FORMAT if version is None else version
+    named = data.get("format", given)
+    for v in (given, named):
+        if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= CONFIG_FORMAT:
+            raise UwlInputError(f"configuration format {v!r}, expected 1 to "
+                                f"{CONFIG_FORMAT}")
+    if version is not None and named != version:
+        raise UwlInputError(f"a configuration of format {named} read as format {version}")
     out = dict(data)
-    for v in range(version, CONFIG_FORMAT):
+    for v in range(named, CONFIG_FORMAT):
         out = {**ABSENT_MEANT[v], **out, "format": v + 1}
     out["format"] = CONFIG_FORMAT
     return out
-
 
 HINDSIGHT_OFF: dict[str, Any] = {
     "hindsight": 0, "probe_steps": 1, "probe_block": 1, "quiet_per_walk": False,

@@ -33,7 +33,7 @@ from uwl.measurements import StepMeasurement
 from uwl.memory import Move, TrainingMemory, Update
 from uwl.network import AxisNetworks
 from uwl.plant import Plant
-from uwl.probing import Prober, below_best
+from uwl.probing import Prober
 from uwl.scaling import InputScaling
 from uwl.selection import ContinuousSelection
 from uwl.teacher import Teacher
@@ -224,13 +224,8 @@ class Learner:
         loop that does not call it loses neither data nor safety: the path is also cut
         wherever a move does not start where the last one ended.
         """
-        if self.config.quiet_per_walk:
-            self.prober.quiet = 0
         self.prober.new_walk()
         self.level = self.best = 0.0
-        self.prober.below = False
-        self.prober.lost = True
-        self.prober.cancel()
         self.path.clear()
 
     def probe_wait(self, x: ArrayLike) -> float:
@@ -417,7 +412,7 @@ class Learner:
         self.level += d
         self.best = max(self.best, self.level)
         self.walk_end = x_next.copy()
-        self.prober.below = below_best(self.level, self.best)
+        self.prober.at_level(self.level, self.best)
 
     def _extend_path(self, move: Move, d: float) -> None:
         path = self.path

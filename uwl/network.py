@@ -148,11 +148,14 @@ class AxisNetworks:
         """The weights by name (views, not copies)."""
         return {"W1": self.W1, "b1": self.b1, "W2": self.W2, "b2": self.b2}
 
-    def load(self, params: dict[str, np.ndarray]) -> None:
+    def load(self, params: dict[str, np.ndarray],
+             velocity: dict[str, np.ndarray] | None = None) -> None:
         """Overwrite the weights from arrays of the same shapes, in place (the way to set
-        them: a tensor bound anew to ``W1``, say, would not be the one the kernels see).
+        them: a tensor bound anew to ``W1``, say, would not be the one the kernels see),
+        and the momentum's :attr:`velocity` of each parameter ``velocity`` names.
         A shape that differs or a non-finite value raises ``ValueError`` before any weight
         is changed."""
+        velocity = velocity or {}
         for name, tensor in self.parameters().items():
             value = torch.as_tensor(np.asarray(params[name]), dtype=DTYPE)
             if value.shape != tensor.shape:
@@ -160,8 +163,13 @@ class AxisNetworks:
                                  f"expected {tuple(tensor.shape)}")
             if not torch.isfinite(value).all():
                 raise ValueError(f"weight {name} holds non-finite values")
+            if name in velocity and np.shape(velocity[name]) != tuple(tensor.shape):
+                raise ValueError(f"velocity {name} has shape {np.shape(velocity[name])}, "
+                                 f"expected {tuple(tensor.shape)}")
         for name, tensor in self.parameters().items():  # all checked first: all or nothing
             tensor.copy_(torch.as_tensor(np.asarray(params[name]), dtype=DTYPE))
+            if name in velocity:
+                self.velocity[name][...] = velocity[name]
 
     @torch.no_grad()
     def forward(self, U: torch.Tensor) -> torch.Tensor:

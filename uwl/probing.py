@@ -21,11 +21,16 @@ is undone does not make the top's block probe afresh.
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 from uwl.checks import FloatArray
 from uwl.config import LearnerConfig
+from uwl.errors import UwlInputError
+from uwl.teacher import generator_state
 
 Cell = tuple[int, ...]
 
@@ -294,8 +299,27 @@ class Prober:
         self.content[block] = self.content.get(block, 0) + 1
 
     def new_walk(self) -> None:
-        """Start a walk: the last walk's :attr:`content` is forgotten."""
+        """Start a walk: the last walk's :attr:`content` is forgotten, a probe under way
+        ends, the walk has gained no reward yet (:attr:`lost`) and is below no best; with
+        ``quiet_per_walk``, the quiet spell ends too."""
+        if self.config.quiet_per_walk:
+            self.quiet = 0
         self.content.clear()
+        self.below, self.lost = False, True
+        self.cancel()
+
+    def at_level(self, level: float, best: float) -> None:
+        """Say where the walk's reward is against the best it has reached
+        (``loss_probe``, :func:`below_best`).
+
+        Parameters
+        ----------
+        level
+            The walk's reward so far, ``R(x) - R(x_0)``.
+        best
+            The most of ``level`` the walk has reached.
+        """
+        self.below = below_best(level, best)
 
     def blocked(self, cell: Cell | None) -> None:
         """Say whether the last move was stopped by a wall, and from which cell.
@@ -330,6 +354,107 @@ class Prober:
         rounds = self.fails.get(self.block(cell), 0) if self.config.excursion_growth else 0
         return self.config.probe_steps * min(1 + rounds, EXCURSION_GROWTH)
 
+    # -- checkpoints ------------------------------------------------------------------------------
+    def state(self) -> dict[str, Any]:
+        """The counters, the probe under way, the per-block back-offs and the generator,
+        as JSON values; :meth:`load` restores them."""
+        return {"quiet": self.quiet, "turn": self.turn,
+                "probing": _cell_out(self.probing),
+                "held": None if self.held is None else self.held.tolist(),
+                "remaining": self.remaining, "origin": _cell_out(self.origin),
+                "walled": _cell_out(self.walled), "lost": self.lost, "below": self.below,
+                "from_below": self.from_below, "fails": _counts_out(self.fails),
+                "content": _counts_out(self.content), "rng": self.rng.bit_generator.state}
+
+    def load(self, state: dict[str, Any]) -> None:
+        """Restore what :meth:`state` gave, after checking all of it: on a bad state
+        nothing is changed.
+
+        Parameters
+        ----------
+        state
+            The JSON values.
+
+        Raises
+        ------
+        UwlInputError
+            Naming the value that is missing or wrong.
+        """
+        if not isinstance(state, dict):
+            raise UwlInputError(f"the prober's state is {state!r}, expected a table")
+        missing = sorted(PROBER_KEYS - set(state))
+        if missing:
+            raise UwlInputError(f"the prober's state has no {', '.join(missing)}")
+        held = state["held"]
+        if held is not None and not (
+                isinstance(held, list) and len(held) == self.m
+                and all(_number(v) and math.isfinite(v) for v in held)):
+            raise UwlInputError(f"the prober's held is {held!r}, expected null or a "
+                                f"control of {self.m} finite numbers")
+        try:  # checked on a copy, so that a refused state leaves the generator as it was
+            set_rng = generator_state(self.rng, state["rng"])
+        except UwlInputError as exc:
+            raise UwlInputError(f"the prober's rng is not a generator's state: {exc}") from exc
+        quiet, turn = _whole("quiet", state["quiet"]), _whole("turn", state["turn"])
+        remaining = _whole("remaining", state["remaining"])
+        cells = {k: _cell_in(k, state[k]) for k in ("probing", "origin", "walled")}
+        fails, content = _counts_in("fails", state["fails"]), _counts_in("content",
+                                                                        state["content"])
+        flags = {k: state[k] for k in ("lost", "below", "from_below")}
+        for k, v in flags.items():
+            if not isinstance(v, bool):
+                raise UwlInputError(f"the prober's {k} is {v!r}, expected true or false")
+        self.quiet, self.turn, self.remaining = quiet, turn, remaining
+        self.probing, self.origin, self.walled = (cells["probing"], cells["origin"],
+                                                  cells["walled"])
+        self.held = None if held is None else np.array(held, dtype=np.float64)
+        self.lost, self.below, self.from_below = (flags["lost"], flags["below"],
+                                                  flags["from_below"])
+        self.fails, self.content = fails, content
+        set_rng()
+
     def __repr__(self) -> str:
         return (f"Prober(probe={self.config.probe!r}, quiet={self.quiet}, turn={self.turn}, "
                 f"cells backed off={len(self.fails)})")
+
+
+PROBER_KEYS = frozenset({"quiet", "turn", "probing", "held", "remaining", "origin", "walled",
+                         "lost", "below", "from_below", "fails", "content", "rng"})
+"""The keys of :meth:`Prober.state`."""
+
+
+def _number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _whole(name: str, v: Any) -> int:
+    if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+        raise UwlInputError(f"the prober's {name} is {v!r}, expected a whole number >= 0")
+    return v
+
+
+def _cell_out(cell: Cell | None) -> list[int] | None:
+    return None if cell is None else list(cell)
+
+
+def _cell_in(name: str, v: Any) -> Cell | None:
+    if v is None:
+        return None
+    if not isinstance(v, list) or not v:
+        raise UwlInputError(f"the prober's {name} is {v!r}, expected null or a cell")
+    return tuple(_whole(f"{name} index", i) for i in v)
+
+
+def _counts_out(counts: dict[Cell, int]) -> list[list[int]]:
+    """Per-block counts as JSON rows: the block's indices, then the count."""
+    return [[*cell, n] for cell, n in counts.items()]
+
+
+def _counts_in(name: str, rows: Any) -> dict[Cell, int]:
+    """The per-block counts that :func:`_counts_out` wrote."""
+    if not isinstance(rows, list) or not all(isinstance(r, list) and len(r) >= 2
+                                             for r in rows):
+        raise UwlInputError(f"the prober's {name} is {rows!r}, expected rows of a block's "
+                            "indices and a count")
+    return {tuple(_whole(f"{name} index", v) for v in row[:-1]): _whole(name, row[-1])
+            for row in rows}

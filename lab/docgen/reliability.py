@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from uwl.checkpoint import atomic_write_bytes
+from uwl.checkpoint import CHECKPOINT_FORMAT, atomic_write_bytes
 
 
 def _pct(v: float) -> str:
@@ -159,7 +159,8 @@ def render(summary: dict[str, Any], figure: str) -> str:
         "preference, truncation, wrong dtypes, huge declared arrays, extra members, a "
         "pickle inside) are refused with one `UwlInputError` naming the file and the "
         "problem, and nothing in a file is ever executed (`tests/core/"
-        "test_checkpoint_hostile.py`). The format is versioned (`CHECKPOINT_FORMAT = 3`); "
+        f"test_checkpoint_hostile.py`). The format is versioned (`CHECKPOINT_FORMAT = "
+        f"{CHECKPOINT_FORMAT}`); "
         "`uwl.checkpoint.UPGRADES` brings every older format up to date on loading.", "",
         "## The soak", "",
         "Walk after walk on one plant; every control checked against the limits, every "

@@ -115,7 +115,7 @@ def test_file_is_a_pickle_free_npz(social: SocialPositioning, tmp_path: Path, dr
     assert {"net_W1", "net_b1", "net_W2", "net_b2", "mem_cells", "window_states"} <= set(arrays)
     assert all(a.dtype != object for a in arrays.values())
     meta, _ = read_checkpoint(path)
-    assert meta["step"] == 5 and meta["format"] == 3
+    assert meta["step"] == 5 and meta["format"] == CHECKPOINT_FORMAT
 
 
 def test_saving_leaves_no_temporary_files(social: SocialPositioning, tmp_path: Path) -> None:
@@ -251,11 +251,11 @@ def test_module_round_trip_keeps_the_probe_state(social: SocialPositioning, tmp_
         learner.observe(x, y, x, 0.0)
     assert learner.prober.probing is not None  # its cell is part of the state
     meta, _ = learner_state(learner)
-    assert meta["format"] == CHECKPOINT_FORMAT == 3
-    assert meta["probing"] == list(learner.prober.probing)
-    assert (meta["quiet"], meta["probe_turn"]) == (learner.prober.quiet, learner.prober.turn)
-    assert meta["probe_fails"] == [[*c, n] for c, n in learner.prober.fails.items()]
-    assert meta["rng"] == learner.prober.rng.bit_generator.state
+    assert meta["format"] == CHECKPOINT_FORMAT == 4
+    assert meta["prober"] == learner.prober.state()  # the prober's own, as it gives it
+    assert meta["prober"]["probing"] == list(learner.prober.probing)
+    assert meta["prober"]["fails"] == [[*c, n] for c, n in learner.prober.fails.items()]
+    assert meta["prober"]["rng"] == learner.prober.rng.bit_generator.state
     path = tmp_path / "m.npz"
     save_learner(learner, path)
     back = load_learner(path, social, Learner)

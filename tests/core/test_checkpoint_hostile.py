@@ -38,6 +38,8 @@ from uwl.checkpoint import CHECKPOINT_FORMAT, META_KEY, UPGRADES, read_checkpoin
 from uwl.checkpoint import write_checkpoint as write
 
 START = [-400.0, 700.0]
+FIXTURES = Path(__file__).resolve().parents[1] / "data" / "checkpoints"
+"""Checkpoints written by commit 334c152 (format 3)."""
 
 
 @pytest.fixture
@@ -66,10 +68,34 @@ def test_an_array_removed_is_named(saved, social, tmp_path) -> None:
 
 def test_a_header_key_removed_is_named(saved, social, tmp_path) -> None:
     _, meta, arrays = saved
-    for key in ("config", "step", "rng", "seed"):
+    for key in ("config", "step", "prober", "seed"):
         edited = tmp_path / "edited.npz"
         write(edited, {k: v for k, v in meta.items() if k != key}, arrays)
         refused(edited, social, key)
+    for key in ("rng", "quiet", "fails"):
+        prober = {k: v for k, v in meta["prober"].items() if k != key}
+        write(edited, {**meta, "prober": prober}, arrays)
+        refused(edited, social, f"prober's state has no {key}")
+
+
+@pytest.mark.parametrize(("key", "value", "pattern"), [
+    ("quiet", -1, "quiet is -1"), ("turn", 1.5, "turn is 1.5"),
+    ("probing", [], "probing is"), ("held", [0.0], "held is"),
+    ("held", [float("nan"), 0.0], "held is"), ("lost", 1, "lost is 1"),
+    ("fails", [[1]], "fails is"), ("content", [[0, 0, -2]], "content is"),
+    ("rng", {"bit_generator": "MT19937"}, "rng is not"),
+])
+def test_a_bad_prober_state_is_named_and_changes_nothing(saved, social, tmp_path, key, value,
+                                                         pattern) -> None:
+    _, meta, arrays = saved
+    edited = tmp_path / "edited.npz"
+    write(edited, {**meta, "prober": {**meta["prober"], key: value}}, arrays)
+    refused(edited, social, pattern)
+    learner = Learner(social, seed=2)
+    before = learner.prober.state()
+    with pytest.raises(UwlInputError, match=pattern):
+        learner.prober.load({**before, key: value})
+    assert learner.prober.state() == before
 
 
 def test_a_negative_step_is_refused(saved, social, tmp_path) -> None:
@@ -223,15 +249,18 @@ def test_a_learner_for_another_preference_is_refused(saved) -> None:
     assert Learner.load(path, corridor, any_reward=True).step == 12  # when asked for
 
 
-def test_a_format_2_file_is_upgraded(saved, social, tmp_path, assert_same_state) -> None:
-    path, meta, arrays = saved
+def test_a_format_2_file_is_upgraded(social, tmp_path, assert_same_state) -> None:
+    # a format-3 file as 334c152 wrote it, less what format 3 added
+    path = FIXTURES / "social-default.npz"
+    meta, arrays = read_checkpoint(path)
+    assert meta["format"] == 3
     old = {k: v for k, v in meta.items() if k not in ("plant_reward", "teacher")}
     old["format"] = 2
     legacy = tmp_path / "legacy.npz"
     write(legacy, old, arrays)
-    assert CHECKPOINT_FORMAT == 3 and sorted(UPGRADES) == [2]
+    assert CHECKPOINT_FORMAT == 4 and sorted(UPGRADES) == [2, 3]
     up, _ = upgrade(old, arrays, "here")
-    assert up["format"] == 3 and up["plant_reward"] is None and up["teacher"] is None
+    assert up["format"] == 4 and up["plant_reward"] is None and up["teacher"] is None
     assert_same_state(Learner.load(legacy, social).state_dict(),
                       Learner.load(path, social).state_dict())
     with pytest.raises(UwlInputError, match="format 1"):
