@@ -15,7 +15,9 @@ import io
 import json
 import math
 import os
+import socket
 import tempfile
+import time
 from collections import deque
 from collections.abc import Callable
 from itertools import pairwise
@@ -52,12 +54,90 @@ def _umask() -> int:
     return mask
 
 
+STALE_UNTAGGED_S = 3600.0
+"""Age in seconds after which a temporary file that names no writer (as uwl named them
+before :func:`atomic_write_bytes` tagged them) is taken for a killed save's."""
+
+
+_RANDOM_LETTERS = set("abcdefghijklmnopqrstuvwxyz0123456789_")  # of tempfile.mkstemp's names
+
+
+def _host() -> str:
+    return "".join(c if c.isalnum() or c == "-" else "-" for c in socket.gethostname())
+
+
+def _alive(pid: int) -> bool:
+    if os.name != "posix":  # no harmless probe of a process: keep its files
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
+
+
+def clear_stale_temporaries(target: str | Path) -> list[Path]:
+    """Remove the temporary files that saves to ``target`` by processes of this machine
+    that no longer run left beside it (a save killed between writing and renaming).
+
+    :func:`atomic_write_bytes` names its temporary file ``.NAME.HOST-PID.XXXXXXXX.tmp``;
+    a file whose process still runs (a save under way, in this process or another) is
+    kept, and so is one of another machine that shares the folder. A file named as uwl
+    named them before, ``.NAME.XXXXXXXX.tmp``, is removed once it is older than
+    :data:`STALE_UNTAGGED_S`.
+
+    Parameters
+    ----------
+    target
+        The file the saves write.
+
+    Returns
+    -------
+    list of Path
+        The files removed. One that cannot be removed is left, without an error.
+    """
+    target = Path(target)
+    prefix = f".{target.name}."
+    host = _host()
+    removed: list[Path] = []
+    try:
+        names = [e.name for e in os.scandir(target.parent)]
+    except OSError:
+        return removed
+    for name in names:
+        if not (name.startswith(prefix) and name.endswith(".tmp")):
+            continue
+        middle = name[len(prefix):-len(".tmp")]
+        tag, dot, _ = middle.rpartition(".")
+        path = target.parent / name
+        try:
+            if dot:
+                writer, dash, pid = tag.rpartition("-")
+                if not (dash and writer == host and pid.isdigit()) or _alive(int(pid)):
+                    continue
+            elif len(middle) != 8 or not set(middle) <= _RANDOM_LETTERS \
+                    or time.time() - path.stat().st_mtime < STALE_UNTAGGED_S:
+                continue
+            path.unlink()
+        except OSError:
+            continue
+        removed.append(path)
+    return removed
+
+
 def atomic_write_bytes(path: str | Path, data: bytes) -> None:
     """Write ``data`` to ``path`` through a temporary file in the same folder and a rename,
-    so a crash leaves either the old file or the new one, never half of one."""
+    so a crash leaves either the old file or the new one, never half of one.
+
+    A process killed inside a write leaves its temporary file; the next write to ``path``
+    removes it (:func:`clear_stale_temporaries`)."""
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    clear_stale_temporaries(target)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{_host()}-{os.getpid()}.",
+                               suffix=".tmp", dir=target.parent)
     try:
         # mkstemp makes the file 0600; a result file takes the mode any new file would
         os.chmod(tmp, 0o666 & ~_umask())

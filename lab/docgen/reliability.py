@@ -132,6 +132,14 @@ def _noisy(n: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _cleared(k: dict[str, Any]) -> str:
+    """What the next save did with a killed save's temporary file, where it was counted."""
+    if "left_after_a_save" not in k:
+        return ""
+    return (f"; the next save removed each ({k['left_after_a_save']} left after one more "
+            "save)")
+
+
 def render(summary: dict[str, Any], figure: str) -> str:
     """The page's Markdown for a run's summary, the soak figure at ``figure``."""
     k, t = summary["kills"], summary["sweep_timing"]
@@ -152,8 +160,8 @@ def render(summary: dict[str, Any], figure: str) -> str:
         f"started; one save takes {k['save_ms']:.1f} ms). After **{k['loaded']} of "
         f"{k['kills']}** kills the checkpoint loaded ({k['refused']} refused); "
         f"{k['leftover_temporaries']} kills landed inside a save and left its temporary "
-        "file, which never replaced the checkpoint. A save writes a temporary file, "
-        "flushes it to the disk and renames it over the old one.", "",
+        "file, which never replaced the checkpoint" + _cleared(k) + ". A save writes a "
+        "temporary file, flushes it to the disk and renames it over the old one.", "",
         "Files that were edited or made to attack the loader (a key or an array removed, a "
         "window of another width, a negative step, NaN weights, another plant class or "
         "preference, truncation, wrong dtypes, huge declared arrays, extra members, a "

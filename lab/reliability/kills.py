@@ -7,6 +7,8 @@ kills it after a random delay, and loads what the file then holds. A save writes
 temporary file, flushes it to the disk and renames it over the checkpoint
 (:func:`uwl.checkpoint.atomic_write_bytes`), so the file is always a whole checkpoint: the
 one before the interrupted save, or the interrupted one itself if the rename had happened.
+The temporary file of a killed save stays until the next save removes it
+(:func:`uwl.checkpoint.clear_stale_temporaries`).
 """
 
 from __future__ import annotations
@@ -56,8 +58,10 @@ def kill_loop(kills: int, folder: Path, seed: int = 0, max_delay_s: float = 0.05
     dict
         ``kills``, ``loaded`` (loads that gave a learner), ``refused`` (loads that raised
         a UwlInputError: a lost checkpoint), ``leftover_temporaries`` (temporary files a
-        kill left behind, removed after counting), ``saves_completed`` (steps the file
-        advanced by, in all) and ``save_ms`` (the mean time of one save).
+        kill left behind, which the next save removes), ``left_after_a_save`` (temporary
+        files still there after one more save, removed after counting: 0 unless a save
+        fails to clear a killed one's), ``saves_completed`` (steps the file advanced by,
+        in all) and ``save_ms`` (the mean time of one save).
     """
     from plants.social import SocialPositioning
 
@@ -80,6 +84,7 @@ def kill_loop(kills: int, folder: Path, seed: int = 0, max_delay_s: float = 0.05
     save_ms = (time.perf_counter() - t) / 10 * 1e3
     rng = np.random.default_rng(seed)
     loaded = refused = leftovers = advanced = 0
+    seen: set[str] = set()
     last_step = learner.step
     for _ in range(kills):
         pid = os.fork()
@@ -98,9 +103,13 @@ def kill_loop(kills: int, folder: Path, seed: int = 0, max_delay_s: float = 0.05
             learner, last_step = back, back.step  # the next child goes on from the file
         except UwlInputError:
             refused += 1
-        for tmp in folder.glob(".learner.npz.*.tmp"):
-            leftovers += 1
-            tmp.unlink()
+        present = {tmp.name for tmp in folder.glob(".learner.npz.*.tmp")}
+        leftovers += len(present - seen)  # the next child's first save clears them
+        seen = present
+    learner.save(path)  # clears what the last kill left
+    stale = list(folder.glob(".learner.npz.*.tmp"))
+    for tmp in stale:
+        tmp.unlink()
     return {"kills": kills, "loaded": loaded, "refused": refused,
-            "leftover_temporaries": leftovers, "saves_completed": advanced,
-            "save_ms": save_ms, "max_delay_s": max_delay_s}
+            "leftover_temporaries": leftovers, "left_after_a_save": len(stale),
+            "saves_completed": advanced, "save_ms": save_ms, "max_delay_s": max_delay_s}

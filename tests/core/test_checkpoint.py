@@ -9,6 +9,8 @@ stopped; the file is a pickle-free NPZ written atomically; bad files raise
 from __future__ import annotations
 
 import os
+import signal
+import time
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +21,7 @@ from uwl import ClickTeacher, Learner, LearnerConfig, RewardTeacher, UwlInputErr
 from uwl.checkpoint import (
     CHECKPOINT_FORMAT,
     META_KEY,
+    STALE_UNTAGGED_S,
     check_against_plant,
     clone_learner,
     learner_state,
@@ -126,6 +129,66 @@ def test_saving_leaves_no_temporary_files(social: SocialPositioning, tmp_path: P
     learner.save(path)  # overwrite in place
     assert sorted(p.name for p in tmp_path.iterdir()) == ["c.npz"]
     assert Learner.load(path, social).step == 1
+
+
+def _stopped_inside_a_save(learner: Learner, path: Path, sig: signal.Signals) -> int:
+    """A child process that saves ``learner`` and gets ``sig`` between writing its
+    temporary file and renaming it over ``path``; its pid, once it is dead or stopped."""
+    pid = os.fork()
+    if pid == 0:  # the child
+        try:
+            os.replace = lambda *_: os.kill(os.getpid(), sig)  # type: ignore[assignment]
+            learner.save(path)
+        finally:
+            os._exit(1)
+    os.waitpid(pid, os.WUNTRACED)
+    return pid
+
+
+def _temporaries(folder: Path) -> list[str]:
+    return sorted(p.name for p in folder.glob(".c.npz.*.tmp"))
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
+def test_the_next_save_clears_what_killed_saves_left(social: SocialPositioning,
+                                                     tmp_path: Path) -> None:
+    learner = Learner(social, seed=0)
+    path = tmp_path / "c.npz"
+    learner.save(path)
+    for _ in range(3):
+        # SIGKILL inside a save leaves its temporary file, and the next save clears it
+        _stopped_inside_a_save(learner, path, signal.SIGKILL)
+        assert len(_temporaries(tmp_path)) == 1
+    learner.observe([-550.0, 600.0], [-350.0, 0.0], [-900.0, 600.0], 0.3)
+    learner.save(path)
+    assert _temporaries(tmp_path) == []
+    assert Learner.load(path, social).step == 1
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
+def test_a_save_under_way_keeps_its_temporary_file(social: SocialPositioning,
+                                                   tmp_path: Path) -> None:
+    learner = Learner(social, seed=0)
+    path = tmp_path / "c.npz"
+    pid = _stopped_inside_a_save(learner, path, signal.SIGSTOP)  # still running
+    try:
+        ongoing = _temporaries(tmp_path)
+        assert len(ongoing) == 1
+        learner.save(path)
+        assert _temporaries(tmp_path) == ongoing  # not another's to remove
+    finally:
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+    # a file named as uwl named them before it named the writer: removed once old
+    old, fresh = tmp_path / ".c.npz.abcd_123.tmp", tmp_path / ".c.npz.wxyz_789.tmp"
+    old.write_bytes(b"half")
+    fresh.write_bytes(b"half")
+    an_hour_ago = time.time() - STALE_UNTAGGED_S - 1
+    os.utime(old, (an_hour_ago, an_hour_ago))
+    other = tmp_path / ".c.npz.other-host-1.abcd_123.tmp"  # another machine's
+    other.write_bytes(b"half")
+    learner.save(path)
+    assert _temporaries(tmp_path) == sorted([fresh.name, other.name])
 
 
 def test_a_failed_save_keeps_the_old_file(social: SocialPositioning, tmp_path: Path,

@@ -23,7 +23,8 @@ from uwl import UwlInputError
 def test_every_kill_while_saving_leaves_a_loadable_checkpoint(tmp_path: Path) -> None:
     result = kill_loop(6, tmp_path, seed=0, max_delay_s=0.03)
     assert result["kills"] == 6 and result["loaded"] == 6 and result["refused"] == 0
-    assert not list(tmp_path.glob(".learner.npz.*.tmp"))  # counted, then removed
+    assert result["left_after_a_save"] == 0  # a save clears what killed saves left
+    assert not list(tmp_path.glob(".learner.npz.*.tmp"))
 
 
 @pytest.mark.parametrize("name", list(SETUPS))
