@@ -9,6 +9,8 @@ stopped; the file is a pickle-free NPZ written atomically; bad files raise
 from __future__ import annotations
 
 import os
+import signal
+import time
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +21,7 @@ from uwl import ClickTeacher, Learner, LearnerConfig, RewardTeacher, UwlInputErr
 from uwl.checkpoint import (
     CHECKPOINT_FORMAT,
     META_KEY,
+    STALE_UNTAGGED_S,
     check_against_plant,
     clone_learner,
     learner_state,
@@ -115,7 +118,7 @@ def test_file_is_a_pickle_free_npz(social: SocialPositioning, tmp_path: Path, dr
     assert {"net_W1", "net_b1", "net_W2", "net_b2", "mem_cells", "window_states"} <= set(arrays)
     assert all(a.dtype != object for a in arrays.values())
     meta, _ = read_checkpoint(path)
-    assert meta["step"] == 5 and meta["format"] == 3
+    assert meta["step"] == 5 and meta["format"] == CHECKPOINT_FORMAT
 
 
 def test_saving_leaves_no_temporary_files(social: SocialPositioning, tmp_path: Path) -> None:
@@ -126,6 +129,66 @@ def test_saving_leaves_no_temporary_files(social: SocialPositioning, tmp_path: P
     learner.save(path)  # overwrite in place
     assert sorted(p.name for p in tmp_path.iterdir()) == ["c.npz"]
     assert Learner.load(path, social).step == 1
+
+
+def _stopped_inside_a_save(learner: Learner, path: Path, sig: signal.Signals) -> int:
+    """A child process that saves ``learner`` and gets ``sig`` between writing its
+    temporary file and renaming it over ``path``; its pid, once it is dead or stopped."""
+    pid = os.fork()
+    if pid == 0:  # the child
+        try:
+            os.replace = lambda *_: os.kill(os.getpid(), sig)  # type: ignore[assignment]
+            learner.save(path)
+        finally:
+            os._exit(1)
+    os.waitpid(pid, os.WUNTRACED)
+    return pid
+
+
+def _temporaries(folder: Path) -> list[str]:
+    return sorted(p.name for p in folder.glob(".c.npz.*.tmp"))
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
+def test_the_next_save_clears_what_killed_saves_left(social: SocialPositioning,
+                                                     tmp_path: Path) -> None:
+    learner = Learner(social, seed=0)
+    path = tmp_path / "c.npz"
+    learner.save(path)
+    for _ in range(3):
+        # SIGKILL inside a save leaves its temporary file, and the next save clears it
+        _stopped_inside_a_save(learner, path, signal.SIGKILL)
+        assert len(_temporaries(tmp_path)) == 1
+    learner.observe([-550.0, 600.0], [-350.0, 0.0], [-900.0, 600.0], 0.3)
+    learner.save(path)
+    assert _temporaries(tmp_path) == []
+    assert Learner.load(path, social).step == 1
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
+def test_a_save_under_way_keeps_its_temporary_file(social: SocialPositioning,
+                                                   tmp_path: Path) -> None:
+    learner = Learner(social, seed=0)
+    path = tmp_path / "c.npz"
+    pid = _stopped_inside_a_save(learner, path, signal.SIGSTOP)  # still running
+    try:
+        ongoing = _temporaries(tmp_path)
+        assert len(ongoing) == 1
+        learner.save(path)
+        assert _temporaries(tmp_path) == ongoing  # not another's to remove
+    finally:
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+    # a file named as uwl named them before it named the writer: removed once old
+    old, fresh = tmp_path / ".c.npz.abcd_123.tmp", tmp_path / ".c.npz.wxyz_789.tmp"
+    old.write_bytes(b"half")
+    fresh.write_bytes(b"half")
+    an_hour_ago = time.time() - STALE_UNTAGGED_S - 1
+    os.utime(old, (an_hour_ago, an_hour_ago))
+    other = tmp_path / ".c.npz.other-host-1.abcd_123.tmp"  # another machine's
+    other.write_bytes(b"half")
+    learner.save(path)
+    assert _temporaries(tmp_path) == sorted([fresh.name, other.name])
 
 
 def test_a_failed_save_keeps_the_old_file(social: SocialPositioning, tmp_path: Path,
@@ -251,11 +314,11 @@ def test_module_round_trip_keeps_the_probe_state(social: SocialPositioning, tmp_
         learner.observe(x, y, x, 0.0)
     assert learner.prober.probing is not None  # its cell is part of the state
     meta, _ = learner_state(learner)
-    assert meta["format"] == CHECKPOINT_FORMAT == 3
-    assert meta["probing"] == list(learner.prober.probing)
-    assert (meta["quiet"], meta["probe_turn"]) == (learner.prober.quiet, learner.prober.turn)
-    assert meta["probe_fails"] == [[*c, n] for c, n in learner.prober.fails.items()]
-    assert meta["rng"] == learner.prober.rng.bit_generator.state
+    assert meta["format"] == CHECKPOINT_FORMAT == 4
+    assert meta["prober"] == learner.prober.state()  # the prober's own, as it gives it
+    assert meta["prober"]["probing"] == list(learner.prober.probing)
+    assert meta["prober"]["fails"] == [[*c, n] for c, n in learner.prober.fails.items()]
+    assert meta["prober"]["rng"] == learner.prober.rng.bit_generator.state
     path = tmp_path / "m.npz"
     save_learner(learner, path)
     back = load_learner(path, social, Learner)
