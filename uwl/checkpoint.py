@@ -28,10 +28,11 @@ import numpy as np
 import torch
 
 from uwl.archive import read_archive
-from uwl.checks import FloatArray
 from uwl.config import LearnerConfig, upgrade_config
 from uwl.errors import UwlInputError
-from uwl.memory import Move, TrainingMemory
+from uwl.hindsight import Hindsight
+from uwl.level import WalkLevel
+from uwl.memory import TrainingMemory
 from uwl.network import AxisNetworks
 from uwl.plant import Plant
 from uwl.probing import Prober, below_best
@@ -220,11 +221,9 @@ class Checkpointed(Protocol):
     generator: torch.Generator
     scaling: InputScaling
     window: deque[Visit]
-    path: deque[tuple[Move, float]]
+    hindsight: Hindsight
     selection: ContinuousSelection | None
-    level: float
-    best: float
-    walk_end: FloatArray | None
+    walk: WalkLevel
 
 
 L = TypeVar("L", bound=Checkpointed)
@@ -276,6 +275,7 @@ def learner_state(learner: Checkpointed, teacher: Teacher | None = None) -> Stat
         The JSON header and the arrays; the learner's own arrays are copied.
     """
     plant = learner.plant
+    path_meta, path_arrays = learner.hindsight.state()
     meta: dict[str, Any] = {
         "format": CHECKPOINT_FORMAT,
         "plant": type(plant).__name__,
@@ -290,12 +290,9 @@ def learner_state(learner: Checkpointed, teacher: Teacher | None = None) -> Stat
         "seed": learner.seed,
         "step": learner.step,
         "prober": learner.prober.state(),
-        "walk_level": learner.level,
-        "walk_best": learner.best,
-        "walk_last": None if learner.walk_end is None else learner.walk_end.tolist(),
+        **{f"walk_{k}": v for k, v in learner.walk.state().items()},
         "window_steps": [visit.step for visit in learner.window],
-        "path_steps": [move.step for move, _ in learner.path],
-        "path_feedback": [d for _, d in learner.path],
+        **path_meta,
         "teacher": None if teacher is None else teacher.state(),
     }
     if learner.selection is not None:
@@ -308,9 +305,7 @@ def learner_state(learner: Checkpointed, teacher: Teacher | None = None) -> Stat
     arrays.update({f"mem_{k}": v for k, v in learner.memory.to_arrays().items()})
     arrays["window_states"] = np.array([visit.state for visit in learner.window]).reshape(
         -1, plant.n)
-    for name, i, width in (("path_x", 1, plant.n), ("path_y", 2, plant.m),
-                           ("path_x_next", 3, plant.n)):
-        arrays[name] = np.array([move[i] for move, _ in learner.path]).reshape(-1, width)
+    arrays.update(path_arrays)
     arrays["torch_rng"] = learner.generator.get_state().numpy().copy()
     return meta, arrays
 
@@ -635,10 +630,7 @@ def _restore(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: Plant,
     if len(cells) and (np.any(cells < 0) or np.any(cells >= memory.resolution)):
         raise ValueError("memory cells outside the grid")
     learner.step = int(meta["step"])
-    learner.level = float(meta.get("walk_level", 0.0))  # before hold_best: a new walk
-    learner.best = float(meta.get("walk_best", 0.0))
-    last = meta.get("walk_last")
-    learner.walk_end = None if last is None else np.array(last, dtype=np.float64)
+    learner.walk.load({k[5:]: v for k, v in meta.items() if k.startswith("walk_")}, plant.n)
     learner.prober.load(meta["prober"])
     if learner.selection is not None and "selection" in meta:
         learner.selection.load(meta["selection"])
@@ -650,13 +642,7 @@ def _restore(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: Plant,
         if np.any(xv < low) or np.any(xv > high):
             raise ValueError(f"a window state {xv.tolist()} lies outside the box")
         learner.window.append(Visit(int(t), xv, learner.scaling(xv), memory.cell(xv)))
-    learner.path.clear()
-    steps = meta.get("path_steps", [])  # a checkpoint from before hindsight holds none
-    for j, (t, d) in enumerate(zip(steps, meta.get("path_feedback", []), strict=True)):
-        move = Move(int(t), np.array(arrays["path_x"][j], dtype=np.float64),
-                    np.array(arrays["path_y"][j], dtype=np.float64),
-                    np.array(arrays["path_x_next"][j], dtype=np.float64))
-        learner.path.append((move, float(d)))
+    learner.hindsight.load(meta, arrays)
     return learner
 
 

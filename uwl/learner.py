@@ -14,7 +14,6 @@ and checkpoint files in :mod:`uwl.checkpoint`.
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from pathlib import Path
 from typing import Any
@@ -28,6 +27,8 @@ from uwl.checks import ControlCheck, FloatArray, StateCheck, as_feedback, as_vec
 from uwl.config import LearnerConfig
 from uwl.credit import penalised, salient
 from uwl.errors import UwlInputError
+from uwl.hindsight import Hindsight
+from uwl.level import WalkLevel
 from uwl.lookahead import plan
 from uwl.measurements import StepMeasurement
 from uwl.memory import Move, Proposal, TrainingMemory, Update
@@ -41,8 +42,6 @@ from uwl.selection import ContinuousSelection
 from uwl.teacher import Teacher
 from uwl.threads import AdaptiveThread, ReactiveThread, ThreadStep, Visit, no_step
 
-HINDSIGHT_SPEED = 0.8
-"""The largest hindsight target, as a share of K."""
 STOOD = 0.5
 """A move shorter than this share of a memory cell on every axis stood still, for
 ``praise_backoff``: a probe is longer, and so is a move a person would call progress
@@ -126,8 +125,8 @@ class Learner:
         self.step = 0
         self.window: deque[Visit] = deque(maxlen=cfg.reactive_window + 1)
         """The reactive window: the last c + 1 steps' states, oldest first (6-1)."""
-        self.path: deque[tuple[Move, float]] = deque(maxlen=cfg.hindsight)
-        """The walk's last moves with their ΔR, oldest first, for ``hindsight``."""
+        self.hindsight = Hindsight(cfg.hindsight, plant, self.memory)
+        """The walk's last moves, looked back on when its reward rises (:mod:`uwl.hindsight`)."""
         # what each part needs of the plant decides whether it runs (uwl.parts)
         self._use_h = on["undo by h"]
         self._reverse = on["reverse undo"]
@@ -139,13 +138,8 @@ class Learner:
         self._track = self._hold or on["loss probes"]
         self._realised = on["realised move"]
         self._band = on["still band"]
-        self.level = 0.0
-        """The walk's reward so far, ``R(x) - R(x_0)``, summed from its ΔR (``hold_best``)."""
-        self.best = 0.0
-        """The most of :attr:`level` the walk has reached (``hold_best``)."""
-        self.walk_end: FloatArray | None = None
-        """Where the last observed move ended (``hold_best``): a move that starts
-        elsewhere starts a new walk."""
+        self.walk = WalkLevel()
+        """The walk's reward level, which the hold and loss probes read (:mod:`uwl.level`)."""
         self._limit = plant.control_limit
         self._m = plant.m
         # the thesis's rules 6-3, 6-4 as written, or with credit for late clicks (uwl.credit)
@@ -251,8 +245,8 @@ class Learner:
         wherever a move does not start where the last one ended.
         """
         self.prober.new_walk()
-        self.level = self.best = 0.0
-        self.path.clear()
+        self.walk.new_walk()
+        self.hindsight.clear()
 
     def probe_wait(self, x: ArrayLike) -> float:
         """The quiet steps after which the learner probes at state ``x``.
@@ -400,13 +394,13 @@ class Learner:
             mem.remember(move)
             return self._propose(k, proposals)
         # the walk goes on where the last move ended; else its level is not known yet
-        goes_on = self._track and self.walk_end is not None and np.array_equal(self.walk_end, x)
-        hold = self._hold_target(x, d) if goes_on and self._hold else None
+        goes_on = self._track and self.walk.goes_on(x)
+        hold = self._keep(x) if goes_on and self._hold and self.walk.at_best_and_lost(d) else None
         hindsight = None
         if self._hindsight_on:
             move = Move(k, x, y, x_next)
             # planned first: an h that is refused leaves the memory as it was
-            hindsight = self._hindsight(move, d, cell) if d > 0 else []
+            hindsight = self.hindsight.propose(move, d, cell)
         proposals.append(Proposal("8-6", cell, y, d))  # rule 8-6
         if undo is not None:  # rule 8-7
             proposals.append(Proposal("8-7", mem.cell(x_next), undo, -d))
@@ -415,9 +409,8 @@ class Learner:
         if self._track:
             self._climb(x_next, d, goes_on)
         if hindsight is not None:
-            proposals += [Proposal("hindsight", c, target, gain)
-                          for c, _, target, gain in hindsight]
-            self._extend_path(move, d)
+            proposals += hindsight
+            self.hindsight.extend(move, d)
         return self._propose(k, proposals)
 
     def _propose(self, k: int, proposals: list[Proposal]) -> list[Update]:
@@ -429,55 +422,9 @@ class Learner:
                 updates.append(update)
         return updates
 
-    def _hold_target(self, x: FloatArray, d: float) -> FloatArray | None:
-        """``h(x, 0)`` where a move from the walk's best reward lost some, else ``None``."""
-        if d >= 0 or self.best <= 0 or self.level < self.best - 1e-12:
-            return None
-        return self._keep(x)
-
     def _climb(self, x_next: FloatArray, d: float, goes_on: bool) -> None:
-        if not goes_on:
-            self.level = self.best = 0.0  # a new walk, even one begin_walk was not told of
-        self.level += d
-        self.best = max(self.best, self.level)
-        self.walk_end = x_next.copy()
-        self.prober.at_level(self.level, self.best)
-
-    def _extend_path(self, move: Move, d: float) -> None:
-        path = self.path
-        if path and not np.array_equal(path[-1][0].x_next, move.x):
-            path.clear()  # a new walk: its reward is not reached from the last walk's states
-        path.append((move, d))
-
-    def _hindsight(self, move: Move, d: float, cell: tuple[int, ...]
-                   ) -> list[tuple[tuple[int, ...], FloatArray, FloatArray, float]]:
-        """The walk's earlier states, each with its cell, the control to where the reward
-        rose and the gain per step of it."""
-        path = self.path
-        if not path or not np.array_equal(path[-1][0].x_next, move.x):
-            return []
-        mem, goal, limit = self.memory, move.x_next, self._limit
-        gained = d  # R(goal) - R(x_j), summed back along the path
-        seen = {cell}  # the move itself is rule 8-6's
-        planned: list[tuple[tuple[int, ...], FloatArray, FloatArray, float]] = []
-        for before, dr in reversed(path):
-            gained += dr
-            if gained <= 0:
-                continue
-            c = mem.cell(before.x)
-            if c in seen:
-                continue
-            seen.add(c)
-            want = as_vector("h(x, dx)", self.plant.h(before.x, goal - before.x), self._m)
-            # in equal steps of at most HINDSIGHT_SPEED K: a target at K itself would ask
-            # the tanh output for its asymptote
-            steps = max(1, math.ceil(float(np.max(np.abs(want) / limit)) / HINDSIGHT_SPEED
-                                     - 1e-9))
-            target = want / steps
-            if not self._reaches(before.x, target, steps, goal):
-                continue  # the plant's model says that control does not get there
-            planned.append((c, before.x, target, gained / steps))
-        return planned
+        self.walk.climb(x_next, d, goes_on)
+        self.prober.at_level(self.walk.level, self.walk.best)
 
     def _credit(self, k: int, move: Move, d: float, undo: FloatArray | None) -> list[Update]:
         """Rules 6-3 and 6-4 for each move a late click may be about (``credit_weights``),
@@ -512,14 +459,6 @@ class Learner:
             Proposal("6-4", mem.cell(mv.x_next), target, share=share, evidence=cap)
             for (share, mv), target in zip(credited, targets, strict=True)
             if target is not None])
-
-    def _reaches(self, x: FloatArray, y: FloatArray, steps: int, goal: FloatArray) -> bool:
-        """Whether ``steps`` steps of ``y`` from ``x`` end in ``goal``'s cell's reach by the
-        plant's model ``g`` (8-5): so on a plant whose state cannot be moved anywhere in
-        one step (a second-order one), hindsight asks for nothing it cannot do."""
-        for _ in range(steps):
-            x = x + as_vector("g(y, x)", self.plant.g(y, x), self.plant.n)
-        return bool(np.all(np.abs(x - goal) <= self.memory.width))
 
     def _stopped(self, x: FloatArray, y: FloatArray, x_next: FloatArray) -> bool:
         """Whether the plant made less than half the move its model ``g`` (8-5) says ``y``

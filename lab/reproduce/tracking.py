@@ -64,7 +64,7 @@ QUICK_STEPS = 30
 
 CEILING = SET_POINT_CEILING
 """The advantage rule's ceiling, a share of K: the speed hindsight's targets keep for the
-same reason (:data:`uwl.learner.HINDSIGHT_SPEED`), chosen against 0.6 and 1 (none) on
+same reason (:data:`uwl.hindsight.HINDSIGHT_SPEED`), chosen against 0.6 and 1 (none) on
 the pendulum's seeds :data:`CEILING_SEEDS`, none of them reported."""
 CEILING_SEEDS = tuple(range(10, 18))
 """The seeds the ceiling was chosen on."""

@@ -89,14 +89,14 @@ def test_hindsight_keeps_a_better_gain_and_is_off_in_the_thesis() -> None:
 def test_a_new_walk_cuts_the_path() -> None:
     learner = Learner(Mover(), HINDSIGHT, seed=0)
     walk(learner, [(100, 0, 0.0), (100, 0, 0.0)])
-    assert len(learner.path) == 2
+    assert len(learner.hindsight.path) == 2
     learner.prober.quiet = 7
     learner.begin_walk()
-    assert len(learner.path) == 0 and learner.prober.quiet == 0 and learner.prober.lost
+    assert len(learner.hindsight.path) == 0 and learner.prober.quiet == 0 and learner.prober.lost
     walk(learner, [(100, 0, 0.0)])
     # a move that does not start where the last one ended starts a new path too
     ups = walk(learner, [(0, 100, 0.2)], start=(-500.0, -500.0))
-    assert [u.rule for u in ups] == ["8-6"] and len(learner.path) == 1
+    assert [u.rule for u in ups] == ["8-6"] and len(learner.hindsight.path) == 1
 
 
 def test_a_refused_h_leaves_the_memory_as_it_was() -> None:

@@ -119,14 +119,14 @@ def test_a_move_that_leaves_the_walks_best_reward_holds_the_state_it_left() -> N
     # back by (-100, 0) with gain 0.1, and the hold rule keeps (100,0) with h(x, 0) = 0
     learner = Learner(Mover(), plain_config(hold_best=True), seed=0)
     learner.observe(np.zeros(2), np.array([100.0, 0.0]), np.array([100.0, 0.0]), 0.2)
-    assert (learner.level, learner.best) == (0.2, 0.2)
+    assert (learner.walk.level, learner.walk.best) == (0.2, 0.2)
     m = learner.observe(np.array([100.0, 0.0]), np.array([100.0, 0.0]),
                         np.array([200.0, 0.0]), -0.1)
     cell = learner.memory.cell
     got = sorted((u.rule, u.cell, u.new_target, round(u.gain, 9)) for u in m.updates)
     assert got == [("8-7", cell(np.array([200.0, 0.0])), (-100.0, 0.0), 0.1),
                    ("hold", cell(np.array([100.0, 0.0])), (0.0, 0.0), 0.1)]
-    assert round(learner.level, 9) == 0.1 and learner.best == 0.2
+    assert round(learner.walk.level, 9) == 0.1 and learner.walk.best == 0.2
 
 
 def test_no_hold_below_the_best_at_the_start_or_without_the_field() -> None:
@@ -150,7 +150,7 @@ def test_a_move_from_elsewhere_starts_a_new_walk_level() -> None:
     m = learner.observe(np.array([-500.0, 0.0]), np.array([100.0, 0.0]),
                         np.array([-400.0, 0.0]), -0.1)
     assert [u.rule for u in m.updates] == ["8-7"]
-    assert (round(learner.level, 9), learner.best) == (-0.1, 0.0)
+    assert (round(learner.walk.level, 9), learner.walk.best) == (-0.1, 0.0)
 
 
 def test_targets_are_clipped_to_the_target_limit() -> None:
@@ -186,8 +186,8 @@ def test_the_walks_level_is_kept_in_a_checkpoint(tmp_path: Path) -> None:
     learner.observe(np.zeros(2), np.array([100.0, 0.0]), np.array([100.0, 0.0]), 0.2)
     learner.save(tmp_path / "l.npz")
     back = Learner.load(tmp_path / "l.npz", Mover())
-    assert (back.level, back.best) == (0.2, 0.2)
-    assert back.walk_end is not None and back.walk_end.tolist() == [100.0, 0.0]
+    assert (back.walk.level, back.walk.best) == (0.2, 0.2)
+    assert back.walk.end is not None and back.walk.end.tolist() == [100.0, 0.0]
 
 
 def test_a_bad_target_limit_is_refused() -> None:
@@ -325,3 +325,17 @@ def test_the_probe_from_below_is_kept_in_a_checkpoint(tmp_path: Path) -> None:
     learner.save(tmp_path / "l.npz")
     back = Learner.load(tmp_path / "l.npz", Mover())
     assert back.prober.below and back.prober.from_below
+
+
+def test_the_walks_level_refuses_a_bad_state_and_keeps_its_own() -> None:
+    from uwl.level import WalkLevel
+
+    walk = WalkLevel()
+    walk.climb(np.array([1.0, 2.0]), 0.3, goes_on=False)
+    for bad in ({"level": float("nan")}, {"best": "0.2"}, {"last": [1.0]},
+                {"last": ["a", "b"]}):
+        with pytest.raises(UwlInputError, match="the walk's"):
+            walk.load(bad, 2)
+        assert walk.state() == {"level": 0.3, "best": 0.3, "last": [1.0, 2.0]}
+    walk.load({}, 2)  # a checkpoint from before the hold: a new walk, nowhere yet
+    assert walk.state() == {"level": 0.0, "best": 0.0, "last": None}
