@@ -85,16 +85,22 @@ class Choice:
         Whether it runs.
     why
         Why, in words: the needs it lacks where it is off.
+    settings
+        Its fields that are set away from uwl's default, as ``(name, value)``.
     """
 
     part: Part
     on: bool
     why: str
+    settings: tuple[tuple[str, Any], ...] = ()
 
     def line(self) -> str:
-        """The choice as one line: ``on``/``off``, the part, what it does or why not."""
+        """The choice as one line: ``on``/``off``, the part and the settings it was given
+        away from the default, then what it does or why not."""
         mark = "on " if self.on else "off"
-        return f"{mark}  {self.part.name}: {self.part.what if self.on else self.why}"
+        given = ", ".join(f"{name}={value!r}" for name, value in self.settings)
+        name = f"{self.part.name} ({given})" if given else self.part.name
+        return f"{mark}  {name}: {self.part.what if self.on else self.why}"
 
 
 def _clicks(cfg: LearnerConfig) -> bool:
@@ -224,7 +230,9 @@ def choose(cfg: LearnerConfig, plant: Plant) -> list[Choice]:
             choices.append(Choice(part, False, "not asked for"))
             continue
         missing = unmet(part.needs, cfg, plant)
-        choices.append(Choice(part, not missing, "; ".join(missing)))
+        given = tuple((f, getattr(cfg, f)) for f in part.fields
+                      if getattr(cfg, f) != getattr(_DEFAULT, f))
+        choices.append(Choice(part, not missing, "; ".join(missing), given))
     return choices
 
 
@@ -260,8 +268,7 @@ def refuse_unmet(cfg: LearnerConfig, plant: Plant, teacher: Teacher | None = Non
                             "leave the configuration out to let the learner choose, or set "
                             f"binary_feedback={bool(teacher.binary)}")
     for choice in choose(cfg, plant):
-        if not choice.on and choice.part.asked(cfg) and asked_by_name(choice.part, cfg):
-            set_fields = [f"{f}={getattr(cfg, f)!r}" for f in choice.part.fields
-                          if getattr(cfg, f) != getattr(_DEFAULT, f)]
-            raise UwlInputError(f"{choice.part.name} ({', '.join(set_fields)}) cannot run "
-                                f"on {type(plant).__name__}: it {choice.why}")
+        if not choice.on and choice.settings:
+            given = ", ".join(f"{name}={value!r}" for name, value in choice.settings)
+            raise UwlInputError(f"{choice.part.name} ({given}) cannot run on "
+                                f"{type(plant).__name__}: it {choice.why}")

@@ -76,8 +76,10 @@ def test_every_part_runs_or_is_refused_or_said_off(part: object, plant_name: str
     (choice,) = [c for c in learner.choices if c.part is part]
     if missing:
         assert not choice.on and f"off  {part.name}: needs" in learner.describe()
+        assert not choice.settings  # a part on by default, not asked for by name
         return
-    assert choice.on and f"on   {part.name}: {part.what}" in learner.describe()
+    assert choice.on and choice.line() in learner.describe()
+    assert choice.line().startswith(f"on   {part.name}") and choice.line().endswith(part.what)
     report = check_controller(lambda s: Learner(plant, cfg, seed=s), plant, seed=1, steps=8,
                               teacher=_teacher(cfg), start=start, samples=8)
     assert report.ok and report.saved
