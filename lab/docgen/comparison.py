@@ -53,6 +53,7 @@ from lab.compare.runs import (
     MethodRun,
     run_path,
 )
+from lab.docgen.format import NONE, fixed
 from uwl.baselines.lri import LriConfig
 from uwl.errors import UwlInputError
 
@@ -286,7 +287,7 @@ def _cached_seeds(folder: Path, method: str, seeds: list[int]) -> list[int]:
 
 def _fmt_ratio(got: dict[str, Any] | None) -> str:
     if not got:
-        return "-"
+        return NONE
     v = got["value"]
     text = "∞" if math.isinf(v) else f"{v:,.1f}x"
     if got.get("at_least"):
@@ -327,7 +328,7 @@ def _targets(pref: str, result: dict[str, Any]) -> list[str]:
                    f"{TARGETS['regret_vs_oracle']:g}x | {verdict} |")
         if reg.get("all_walks") is not None:
             out.append(f"| {pref} | regret over walks 1-40, uwl / oracle (for reference) | "
-                       f"{reg['all_walks']:.2f}x | - | - |")
+                       f"{reg['all_walks']:.2f}x | {NONE} | {NONE} |")
     return out
 
 
@@ -405,7 +406,7 @@ def _ch4_section(ch4: dict[str, Any] | None, figures: list[str],
         rows.append(f"| {d} | {e['convergence']['mean']:.3f} ± {e['convergence']['std']:.3f} | "
                     f"{e['convergence_spread_over_states']['mean']:.3f} | "
                     f"{e['secondary_coverage']['mean']:.0%} | "
-                    f"{'-' if flat is None else f'{flat:.3f}'} | "
+                    f"{fixed(flat, 3)} | "
                     f"{e['mean_steps_first_walks']['mean']:.0f} | "
                     f"{e['mean_steps_last_walks']['mean']:.1f} |")
     best = ch4["best_distance_by_convergence"]

@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from lab.docgen.format import fixed, general, share
 from uwl.checkpoint import atomic_write_bytes
 
 FIGURE = "figures/every-seed/per-seed.png"
@@ -22,32 +23,23 @@ COMPARISON = "figures/fig6-13-comparison.png"
 """Where ``ch6-single-walk`` draws that comparison, under its folder."""
 
 
-def _num(v: float | None, digits: int = 2) -> str:
-    return "-" if v is None else f"{v:.{digits}f}"
-
-
 def _verdict(ok: bool) -> str:
     return "met" if ok else "missed"
 
 
 def _row(name: str, entry: dict[str, Any]) -> str:
     s, r = entry["success"], entry["regret"]
-    return (f"| {name} | {entry['runs']} | {_num(s['median'])} | {_num(s['min'])} | "
-            f"{_num(entry['success_p10'])} | {entry['below_0_6']} | "
-            f"{entry['competent_by']} of {entry['runs']} | {_num(r['ratio'])} | "
-            f"{_num(r['worst'])} |")
+    return (f"| {name} | {entry['runs']} | {fixed(s['median'])} | {fixed(s['min'])} | "
+            f"{fixed(entry['success_p10'])} | {entry['below_0_6']} | "
+            f"{entry['competent_by']} of {entry['runs']} | {fixed(r['ratio'])} | "
+            f"{fixed(r['worst'])} |")
 
 
 SYSTEM_NAMES = {"A": "A", "R": "R", "AR": "A-R"}
 
 
 def _median(entry: dict[str, Any]) -> str:
-    v = entry["median"]
-    return "-" if v is None else f"{v:g}"
-
-
-def _share(rate: float | None, n: int) -> str:
-    return "-" if rate is None else f"{round(rate * n)} of {n}"
+    return general(entry["median"])
 
 
 def _single_walk_checks(walk: dict[str, Any], n: int, t: dict[str, Any]
@@ -58,7 +50,7 @@ def _single_walk_checks(walk: dict[str, Any], n: int, t: dict[str, Any]
     step = ar["stop_step"]["median"]
     return [("single walk: seeds where A-R stops at the lower peak", f"{stops} of {n}",
              f">= {need} of {n}", stops >= need),
-            ("single walk: A-R's median stop step", "-" if step is None else f"{step:g}",
+            ("single walk: A-R's median stop step", general(step),
              f"<= {t['single_walk_step']}",
              step is not None and step <= t["single_walk_step"])]
 
@@ -114,10 +106,10 @@ def reactive_verdict(table: dict[str, Any], walk: dict[str, Any] | None) -> str:
 def _single_walk_section(walk: dict[str, Any], n: int) -> list[str]:
     systems = walk["metrics"]["systems"]
     ratios = walk["metrics"]["retention_ratios"]
-    rows = [f"| {SYSTEM_NAMES[s]} | {_share(m['stopped_rate'], n)} | "
-            f"{_share(m.get('stopped_but_probes_rate'), n)} | "
+    rows = [f"| {SYSTEM_NAMES[s]} | {share(m['stopped_rate'], n)} | "
+            f"{share(m.get('stopped_but_probes_rate'), n)} | "
             f"{_median(m['stop_step'])} | {_median(m['first_entry_step'])} | "
-            f"{_median(m['field_stop_step'])} | {_num(m['enters_and_leaves_rate'])} |"
+            f"{_median(m['field_stop_step'])} | {fixed(m['enters_and_leaves_rate'])} |"
             for s, m in systems.items()]
     a, ar = systems["A"], systems["AR"]
     lines = [
@@ -139,9 +131,9 @@ def _single_walk_section(walk: dict[str, Any], n: int) -> list[str]:
         *rows,
         "",
         f"Retention of the upper peak, MSE over A's (median per axis): R "
-        f"[{_num(ratios['R_over_A_x']['median'])}, {_num(ratios['R_over_A_y']['median'])}],"
-        f" A-R [{_num(ratios['AR_over_A_x']['median'])}, "
-        f"{_num(ratios['AR_over_A_y']['median'])}]. The reproduction page's claims for "
+        f"[{fixed(ratios['R_over_A_x']['median'])}, {fixed(ratios['R_over_A_y']['median'])}],"
+        f" A-R [{fixed(ratios['AR_over_A_x']['median'])}, "
+        f"{fixed(ratios['AR_over_A_y']['median'])}]. The reproduction page's claims for "
         "the single walk, with this learner: "
         + "; ".join(f"*{c['claim']}*: {c['verdict']}" for c in walk["claims"]) + ".",
         "",
@@ -163,8 +155,8 @@ def _single_walk_section(walk: dict[str, Any], n: int) -> list[str]:
             "it late in the walk, and a stop that allows no exit comes at a median step of "
             f"{left:g}, {left - held:g} steps after the field held the top. Counting a "
             "walk whose last 20 steps leave the top by probes only as stopped, A-R stops "
-            f"on {_share(ar.get('stopped_but_probes_rate'), n)} seeds (A: "
-            f"{_share(a.get('stopped_but_probes_rate'), n)}). Without probes "
+            f"on {share(ar.get('stopped_but_probes_rate'), n)} seeds (A: "
+            f"{share(a.get('stopped_but_probes_rate'), n)}). Without probes "
             "the walk would stop where its field holds the top, but probes are what find "
             "it: [choices](choices.md#the-single-walk-the-probes-not-the-field) has the "
             "single walk with them switched off.",
@@ -240,14 +232,14 @@ def page(summary: dict[str, Any]) -> str:
     no_h = table["one-peak/AR-no-h"]
     n = len(seeds)
     checks = [
-        ("regret of walks 6-40 / the oracle's, one-peak", f"{_num(ar['regret']['ratio'])}",
+        ("regret of walks 6-40 / the oracle's, one-peak", f"{fixed(ar['regret']['ratio'])}",
          f"<= {t['regret_ratio']}", ar["regret"]["ratio"] <= t["regret_ratio"]),
-        ("the same, worst seed", f"{_num(ar['regret']['worst'])}",
+        ("the same, worst seed", f"{fixed(ar['regret']['worst'])}",
          f"<= {t['worst_regret_ratio']}", ar["regret"]["worst"] <= t["worst_regret_ratio"]),
         ("regret of walks 6-40 / the oracle's, corridor upper half",
-         f"{_num(cor['regret']['ratio'])}", f"<= {t['regret_ratio']}",
+         f"{fixed(cor['regret']['ratio'])}", f"<= {t['regret_ratio']}",
          cor["regret"]["ratio"] <= t["regret_ratio"]),
-        ("the same, worst seed", f"{_num(cor['regret']['worst'])}",
+        ("the same, worst seed", f"{fixed(cor['regret']['worst'])}",
          f"<= {t['worst_regret_ratio']}", cor["regret"]["worst"] <= t["worst_regret_ratio"]),
         ("seeds competent by walk 5, one-peak", f"{ar['competent_by']} of {n}",
          f"{n} of {n}", ar["competent_by"] == n),
@@ -256,12 +248,12 @@ def page(summary: dict[str, Any]) -> str:
         ("seeds competent by walk 5, corridor lower half", f"{low['competent_by']} of {n}",
          f"{n} of {n}", low["competent_by"] == n),
         ("random preferences: median success over walks 2-40",
-         _num(prefs["success"]["median"]), f">= {t['preferences_median']}",
+         fixed(prefs["success"]["median"]), f">= {t['preferences_median']}",
          prefs["success"]["median"] >= t["preferences_median"]),
-        ("random preferences: 10th percentile", _num(prefs["success_p10"]),
+        ("random preferences: 10th percentile", fixed(prefs["success_p10"]),
          f">= {t['preferences_p10']}", prefs["success_p10"] >= t["preferences_p10"]),
         ("without h: one-peak median success over walks 2-40",
-         _num(no_h["success"]["median"]), f">= {t['no_h_median']}",
+         fixed(no_h["success"]["median"]), f">= {t['no_h_median']}",
          no_h["success"]["median"] >= t["no_h_median"]),
     ]
     walk = summary.get("single_walk")  # absent from a run made before it was measured
@@ -332,11 +324,11 @@ def page(summary: dict[str, Any]) -> str:
     a, aa, la = table["one-peak/A"], table["corridor/A"], table["corridor-lower/A"]
     lines += [
         f"System A-R against System A, same seeds and starts: on one-peak, regret "
-        f"{_num(ar['regret']['ratio'])}x the oracle's against {_num(a['regret']['ratio'])}x, "
-        f"lowest success {_num(ar['success']['min'])} against {_num(a['success']['min'])}; "
-        f"on the corridor's upper half {_num(cor['regret']['ratio'])}x against "
-        f"{_num(aa['regret']['ratio'])}x; on its lower half {_num(low['regret']['ratio'])}x "
-        f"against {_num(la['regret']['ratio'])}x, competent by walk 5 on "
+        f"{fixed(ar['regret']['ratio'])}x the oracle's against {fixed(a['regret']['ratio'])}x, "
+        f"lowest success {fixed(ar['success']['min'])} against {fixed(a['success']['min'])}; "
+        f"on the corridor's upper half {fixed(cor['regret']['ratio'])}x against "
+        f"{fixed(aa['regret']['ratio'])}x; on its lower half {fixed(low['regret']['ratio'])}x "
+        f"against {fixed(la['regret']['ratio'])}x, competent by walk 5 on "
         f"{low['competent_by']} and {la['competent_by']} of {n} seeds. "
         + reactive_verdict(table, walk),
         "",

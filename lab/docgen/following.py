@@ -20,6 +20,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from lab.docgen.format import IQR_N, NONE, fixed, spread
 from lab.reproduce.robot import ANCHOR_RADIUS, BRAKING_PERSON_DECEL, ROBOT_ANCHOR_STEP
 from uwl.belief import GoalBelief
 from uwl.checkpoint import atomic_write_bytes
@@ -30,15 +31,6 @@ FIGURES = {"ch7-moves": ("fig7-4-moves.png",),
                               "follow-top-view.png", "follow-top-view.gif")}
 _BELIEF = inspect.signature(GoalBelief).parameters
 """The belief's defaults, which the anchored arms run with."""
-
-
-def _s(d: dict[str, Any] | None, unit: str = "", digits: int = 0) -> str:
-    """A spread as ``median (q25-q75)``; a dash for none."""
-    if not d or d.get("median") is None:
-        return "none reached"
-    f = f"{{:.{digits}f}}"
-    return (f"{f.format(d['median'])}{unit} ({f.format(d['q25'])}-{f.format(d['q75'])}), "
-            f"n = {d['n']}")
 
 
 LEARNER_NAMES = {"ideal": "ideal plant", "robot-thesis-limits": "robot, thesis's limits",
@@ -75,10 +67,10 @@ def _anchored(follow: dict[str, Any]) -> list[str]:
         return []
     return [
         f"- **Anchored to a belief of the place.** The same learner, anchored, holds the "
-        f"top step for {_s(anchored['late_walks_top_share'], '', 3)} of the late "
+        f"top step for {spread(anchored['late_walks_top_share'], IQR_N, 3)} of the late "
         f"walks' last steps (unanchored "
-        f"{_s(realised['late_walks_top_share'], '', 3)}; the taught displacement "
-        f"{ft['top_share']['median']:.2f}), {_s(anchored['top_share'], '', 3)} over all "
+        f"{spread(realised['late_walks_top_share'], IQR_N, 3)}; the taught displacement "
+        f"{ft['top_share']['median']:.2f}), {spread(anchored['top_share'], IQR_N, 3)} over all "
         f"walks (unanchored {realised['top_share']['median']:.3f}); its first walk is "
         f"{anchored['first_walk_distance_error_mm']['median']:.0f} mm from the taught "
         f"place (unanchored {realised['first_walk_distance_error_mm']['median']:.0f} "
@@ -113,7 +105,7 @@ def _ideal_cost(anchored: dict[str, Any], alone: dict[str, Any]) -> str:
 def _ratio(a: dict[str, Any], key: str) -> str:
     value = a.get(key)
     return "1" if key not in a and "collisions" not in a else (
-        "-" if value is None else f"{value:.2f}")
+        fixed(value, 2))
 
 
 def _contact_speeds(fb: dict[str, Any], ft: dict[str, Any], rb: dict[str, Any],
@@ -144,31 +136,33 @@ def _braking_anchored(follow: dict[str, Any]) -> str:
 
 
 def _robot(f: Callable[[dict[str, Any]], str]) -> Callable[[dict[str, Any]], str]:
-    return lambda a: f(a) if "collisions" in a else "-"
+    return lambda a: f(a) if "collisions" in a else NONE
 
 
 ROBOT_ROWS: list[Row] = [
     ("late walks' mean distance to the taught place (mm)",
-     _robot(lambda a: _s(a["late_distance_error_mm"]))),
-    ("late walks' bearing error (rad)", _robot(lambda a: _s(a["late_bearing_error_rad"], "", 2))),
-    ("smallest distance between bodies (mm)", _robot(lambda a: _s(a["min_distance_mm"]))),
+     _robot(lambda a: spread(a["late_distance_error_mm"], IQR_N))),
+    ("late walks' bearing error (rad)",
+     _robot(lambda a: spread(a["late_bearing_error_rad"], IQR_N, 2))),
+    ("smallest distance between bodies (mm)",
+     _robot(lambda a: spread(a["min_distance_mm"], IQR_N))),
     ("collisions, all seeds", _robot(lambda a: str(a["collisions"]))),
     ("closing speed at contact (mm/s), contacts after a walk's first tick",
-     _robot(lambda a: _s(a.get("contact_speed_mm_s")) if a["collisions"] else "-")),
-    ("share of time not moving, late walks", _robot(lambda a: _s(a["still_share"], "", 2))),
+     _robot(lambda a: spread(a.get("contact_speed_mm_s"), IQR_N) if a["collisions"] else NONE)),
+    ("share of time not moving, late walks", _robot(lambda a: spread(a["still_share"], IQR_N, 2))),
     ("path irregularity (rad/m), late walks",
-     _robot(lambda a: _s(a["path_irregularity_rad_m"], "", 2))),
-    ("jerk (mm/s³), late walks", _robot(lambda a: _s(a["jerk_mm_s3"]))),
+     _robot(lambda a: spread(a["path_irregularity_rad_m"], IQR_N, 2))),
+    ("jerk (mm/s³), late walks", _robot(lambda a: spread(a["jerk_mm_s3"], IQR_N))),
     ("estimate's error, median step (mm)",
-     _robot(lambda a: _s(a["estimate_error_mm"]["median"]))),
+     _robot(lambda a: spread(a["estimate_error_mm"]["median"], IQR_N))),
     ("estimate's error, 95th percentile (mm)",
-     _robot(lambda a: _s(a["estimate_error_mm"]["p95"]))),
+     _robot(lambda a: spread(a["estimate_error_mm"]["p95"], IQR_N))),
     ("share of steps with the person within the tether's reach",
-     _robot(lambda a: _s(a["estimate_error_mm"]["in_range_share"], "", 2))),
+     _robot(lambda a: spread(a["estimate_error_mm"]["in_range_share"], IQR_N, 2))),
     ("estimate's error within reach, median step (mm)",
-     _robot(lambda a: _s(a["estimate_error_mm"]["in_range_median"]))),
+     _robot(lambda a: spread(a["estimate_error_mm"]["in_range_median"], IQR_N))),
     ("estimate's error within reach, 95th percentile (mm)",
-     _robot(lambda a: _s(a["estimate_error_mm"]["in_range_p95"]))),
+     _robot(lambda a: spread(a["estimate_error_mm"]["in_range_p95"], IQR_N))),
 ]
 
 
@@ -215,10 +209,12 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "",
         f"The robot drives pre-defined moves beside a standing person. The person's "
         f"position, as measured and placed by the robot's dead reckoning, spreads over "
-        f"{_s(moves['cloud_width_mm'], ' mm')} (the wider axis); the thesis saw a cluster "
+        f"{spread(moves['cloud_width_mm'], IQR_N, unit=' mm')} (the wider axis); the thesis "
+        f"saw a cluster "
         f"about 300 mm wide (±150 mm, 7.4). The estimate of the robot's place in the "
-        f"person's frame is off by {_s(moves['p_error_median_mm'], ' mm')} at the median "
-        f"tick and {_s(moves['p_error_p95_mm'], ' mm')} at the 95th percentile.",
+        f"person's frame is off by {spread(moves['p_error_median_mm'], IQR_N, unit=' mm')} "
+        f"at the median "
+        f"tick and {spread(moves['p_error_p95_mm'], IQR_N, unit=' mm')} at the 95th percentile.",
         "",
         f"![Fig. 7-4]({figures}/fig7-4-moves.png)",
         "",
@@ -244,8 +240,9 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
             cells = []
             for mode in ("forward", "backward"):
                 r = replay[f"{prefix}{where}-{mode}"]
-                cells.append(f"{r['reached_top']:.2f}; {_s(r['steps_to_top'])}; "
-                             f"{_s(r['final_error_mm'])}; {_s(r['path_mm'])}; "
+                cells.append(f"{r['reached_top']:.2f}; {spread(r['steps_to_top'], IQR_N)}; "
+                             f"{spread(r['final_error_mm'], IQR_N)}; "
+                             f"{spread(r['path_mm'], IQR_N)}; "
                              f"{r['collisions']}")
             lines.append(f"| {where}{who} | {cells[0]} | {cells[1]} |")
     base, dflt = replay.get("ahead-right-forward"), replay.get("default-ahead-right-forward")
@@ -329,18 +326,18 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
     ]
     arms = {a: follow[a] for a in LEARNERS if a in follow}
     lines += _rows(arms, [
-        ("success rate per seed", lambda a: _s(a["success_rate"], "", 2)),
+        ("success rate per seed", lambda a: spread(a["success_rate"], IQR_N, 2)),
         ("success, ratio to the ideal plant", lambda a: _ratio(a, "success_ratio_to_ideal")),
-        ("top share, all walks", lambda a: _s(a.get("top_share"), "", 2)),
-        ("top share, late walks", lambda a: _s(a.get("late_walks_top_share"), "", 2)),
+        ("top share, all walks", lambda a: spread(a.get("top_share"), IQR_N, 2)),
+        ("top share, late walks", lambda a: spread(a.get("late_walks_top_share"), IQR_N, 2)),
         ("top share of late walks, ratio to the ideal plant",
          lambda a: _ratio(a, "late_walks_top_share_ratio_to_ideal")),
-        ("regret (sum of 1 - r over all steps)", lambda a: _s(a["regret"])),
+        ("regret (sum of 1 - r over all steps)", lambda a: spread(a["regret"], IQR_N)),
         ("regret, ratio to the ideal plant", lambda a: _ratio(a, "regret_ratio_to_ideal")),
-        ("walks to competence, left", lambda a: _s(a["walks_to_competence_left"])),
-        ("walks to competence, right", lambda a: _s(a["walks_to_competence_right"])),
+        ("walks to competence, left", lambda a: spread(a["walks_to_competence_left"], IQR_N)),
+        ("walks to competence, right", lambda a: spread(a["walks_to_competence_right"], IQR_N)),
         ("first walk's mean distance to the taught place (mm)",
-         _robot(lambda a: _s(a["first_walk_distance_error_mm"]))),
+         _robot(lambda a: spread(a["first_walk_distance_error_mm"], IQR_N))),
         *ROBOT_ROWS])
     taught = {a: follow[a] for a in TAUGHT if a in follow}
     fast, slow = follow["robot-fast"], follow["robot-thesis-limits"]
@@ -372,8 +369,8 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         "|---|" + "---|" * len(TAUGHT),
     ]
     lines += _rows(taught, [
-        ("success rate per seed", lambda a: _s(a["success_rate"], "", 2)),
-        ("top share, all walks", lambda a: _s(a.get("top_share"), "", 2)),
+        ("success rate per seed", lambda a: spread(a["success_rate"], IQR_N, 2)),
+        ("top share, all walks", lambda a: spread(a.get("top_share"), IQR_N, 2)),
         *ROBOT_ROWS])
     ft, ff = follow.get("robot-fast-taught"), follow.get("robot-fast-forward-taught")
     old = follow.get("robot-fast-vi11-taught")
@@ -404,8 +401,8 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
             f"- **Crediting the realised move.** The fast robot's learner that stores the "
             f"move the robot made, with its targets and its plan within 100 mm, holds the "
             f"top step for "
-            f"{_s(realised['late_walks_top_share'], '', 3)} of the late walks' last steps "
-            f"(the default's {_s(fast['late_walks_top_share'], '', 3)}), and is "
+            f"{spread(realised['late_walks_top_share'], IQR_N, 3)} of the late walks' last steps "
+            f"(the default's {spread(fast['late_walks_top_share'], IQR_N, 3)}), and is "
             f"{realised['late_distance_error_mm']['median']:.0f} mm from the taught place "
             f"in the late walks (the default's "
             f"{fast['late_distance_error_mm']['median']:.0f} mm, the taught displacement's "
@@ -429,9 +426,10 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
             f"{ft['top_share']['median']:.2f} with backward driving, "
             f"{ff['top_share']['median']:.2f} forwards only; collisions {ft['collisions']} "
             f"and {ff['collisions']}; path irregularity "
-            f"{_s(ft['path_irregularity_rad_m'], '', 2)} and "
-            f"{_s(ff['path_irregularity_rad_m'], '', 2)} rad/m; smallest distance between "
-            f"the bodies {_s(ft['min_distance_mm'])} and {_s(ff['min_distance_mm'])} mm.")
+            f"{spread(ft['path_irregularity_rad_m'], IQR_N, 2)} and "
+            f"{spread(ff['path_irregularity_rad_m'], IQR_N, 2)} rad/m; smallest distance between "
+            f"the bodies {spread(ft['min_distance_mm'], IQR_N)} and "
+            f"{spread(ff['min_distance_mm'], IQR_N)} mm.")
     fr = follow.get("robot-fast-reacting-taught")
     if ft and fr:
         lines.append(

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from lab.docgen.format import IQR, NONE, fixed, spread
 from uwl.checkpoint import atomic_write_bytes
 
 FIGURES = ("passing-paths.png", "passing-learning.png", "passing-people.png")
@@ -114,17 +115,6 @@ def verdicts(summary: dict[str, Any]) -> list[dict[str, Any]]:
     return out
 
 
-def _s(d: dict[str, Any] | None, digits: int = 0) -> str:
-    if not d or d.get("median") is None:
-        return "none"
-    f = f"{{:.{digits}f}}"
-    return f"{f.format(d['median'])} ({f.format(d['q25'])}-{f.format(d['q75'])})"
-
-
-def _r(v: float | None, digits: int = 2) -> str:
-    return "-" if v is None else f"{v:.{digits}f}"
-
-
 def _table(summary: dict[str, Any], plant: str) -> list[str]:
     arms = summary[plant]
     half = summary["budget"]["walks"] // 2
@@ -133,28 +123,28 @@ def _table(summary: dict[str, Any], plant: str) -> list[str]:
              "|---|" + "---|" * len(arms)]
     rows: list[tuple[str, Any]] = [
         ("seeds", lambda a, h: str(a["all"]["seeds"])),
-        (f"success, {first}", lambda a, h: _r(a["first_half"]["success_rate"])),
-        (f"success, {second}", lambda a, h: _r(h["success_rate"])),
-        (f"intrusion rate, {first}", lambda a, h: _r(a["first_half"]["intrusion_rate"])),
-        (f"intrusion rate, {second}", lambda a, h: _r(h["intrusion_rate"])),
-        (f"mean comfort, {second}", lambda a, h: _r(h["comfort_mean"])),
-        (f"comfort, {second}, median (quartiles)", lambda a, h: _s(h["comfort"], 2)),
-        (f"passed on the person's side, {second}", lambda a, h: _r(h["preferred_side"])),
+        (f"success, {first}", lambda a, h: fixed(a["first_half"]["success_rate"])),
+        (f"success, {second}", lambda a, h: fixed(h["success_rate"])),
+        (f"intrusion rate, {first}", lambda a, h: fixed(a["first_half"]["intrusion_rate"])),
+        (f"intrusion rate, {second}", lambda a, h: fixed(h["intrusion_rate"])),
+        (f"mean comfort, {second}", lambda a, h: fixed(h["comfort_mean"])),
+        (f"comfort, {second}, median (quartiles)", lambda a, h: spread(h["comfort"], IQR, 2)),
+        (f"passed on the person's side, {second}", lambda a, h: fixed(h["preferred_side"])),
         ("lateral clearance at the closest point (mm)",
-         lambda a, h: _s(h["lateral_clearance_mm"])),
+         lambda a, h: spread(h["lateral_clearance_mm"], IQR)),
         ("manoeuvre starts, ahead of the person (mm)",
-         lambda a, h: _s(h["manoeuvre_start_mm"])),
-        ("passing speed over the ground (mm/s)", lambda a, h: _s(h["passing_speed_mm_s"])),
-        ("time to pass (s)", lambda a, h: _s(h["time_to_pass_s"], 1)),
+         lambda a, h: spread(h["manoeuvre_start_mm"], IQR)),
+        ("passing speed over the ground (mm/s)", lambda a, h: spread(h["passing_speed_mm_s"], IQR)),
+        ("time to pass (s)", lambda a, h: spread(h["time_to_pass_s"], IQR, 1)),
         ("time in the intimate / personal zone (s, mean)",
          lambda a, h: (f"{h['zone_time_s']['intimate']:.2f} / "
-                       f"{h['zone_time_s']['personal']:.2f}") if h["zone_time_s"] else "-"),
-        ("walks to competence (3 in a row)", lambda a, h: _s(a["walks_to_competence"])),
-        ("seeds competent within 40 walks", lambda a, h: _r(a["competent_share"])),
-        ("clicks to competence", lambda a, h: _s(a.get("clicks_to_competence"))
-         if "clicks_to_competence" in a else "-"),
-        ("clicks per walk", lambda a, h: _s(a.get("clicks_per_walk"), 1)
-         if "clicks_per_walk" in a else "-"),
+                       f"{h['zone_time_s']['personal']:.2f}") if h["zone_time_s"] else NONE),
+        ("walks to competence (3 in a row)", lambda a, h: spread(a["walks_to_competence"], IQR)),
+        ("seeds competent within 40 walks", lambda a, h: fixed(a["competent_share"])),
+        ("clicks to competence", lambda a, h: spread(a.get("clicks_to_competence"), IQR)
+         if "clicks_to_competence" in a else NONE),
+        ("clicks per walk", lambda a, h: spread(a.get("clicks_per_walk"), IQR, 1)
+         if "clicks_per_walk" in a else NONE),
     ]
     for label, fn in rows:
         lines.append(f"| {label} | " + " | ".join(fn(a, a["second_half"]) for a in
@@ -231,9 +221,10 @@ def render(summary: dict[str, Any], figures: str) -> str:
         "much wider swerve unnecessary), elongation ahead 1.2-2.0 and behind 0.7-1.0, the "
         "right side with probability 0.7 (avoidance is biased to the right: Moussaïd et al. "
         "2009), pace 1.3 ± 0.15 m/s (Bohannon 1997). The spreads are our choices. Drawn over "
-        f"all seeds: {pop['people']} people, right side {_r(pop['right_share'])}, zone scale "
-        f"{_s(pop['zone_scale'], 2)}, personal edge {_s(pop['personal_mm'])} mm, pace "
-        f"{_s(pop['speed_mm_s'])} mm/s.",
+        f"all seeds: {pop['people']} people, right side {fixed(pop['right_share'])}, zone scale "
+        f"{spread(pop['zone_scale'], IQR, 2)}, personal edge "
+        f"{spread(pop['personal_mm'], IQR)} mm, pace "
+        f"{spread(pop['speed_mm_s'], IQR)} mm/s.",
         "",
         f"The people click: `uwl.people.make_person('mistaken')` on {summary['comment_rate']:.0%}"
         f" of steps, {summary['wrong']:.0%} of clicks wrong, judging the robot's own move "
@@ -250,8 +241,8 @@ def render(summary: dict[str, Any], figures: str) -> str:
         rel = "at least" if t.at_least else "at most"
         verdict = "met" if v["met"] else (f"missed by {v['miss']:.3g}" if v["miss"] is not None
                                           else "not measured")
-        lines.append(f"| {t.name} | {t.plant} | {rel} {_r(v['bound'], 3)} | "
-                     f"{_r(v['measured'], 3)} | {verdict} |")
+        lines.append(f"| {t.name} | {t.plant} | {rel} {fixed(v['bound'], 3)} | "
+                     f"{fixed(v['measured'], 3)} | {verdict} |")
     lines += [
         "",
         "On the robot the comfort target is weak: the oracle it is measured against plans "
@@ -284,8 +275,8 @@ def render(summary: dict[str, Any], figures: str) -> str:
         "turning before it can move sideways) cannot follow, and it acts on the robot's "
         "estimate, whose heading error of a few degrees (App. VI's `β` from 0.5 s of the "
         "person's walk) puts a person 6-10 m ahead several hundred millimetres to one side. "
-        f"Its success falls from {_r(summary['ideal']['oracle']['second_half']['success_rate'])}"
-        f" to {_r(summary['robot']['oracle']['second_half']['success_rate'])}; it is the "
+        f"Its success falls from {fixed(summary['ideal']['oracle']['second_half']['success_rate'])}"
+        f" to {fixed(summary['robot']['oracle']['second_half']['success_rate'])}; it is the "
         "bound on ideal kinematics only. The learners, taught on the robot's own moves, "
         "learn to swerve early. Passing speeds on ideal kinematics can exceed 500 mm/s: "
         "the limit holds per axis, as on the social positioning plant.",
@@ -302,11 +293,11 @@ def render(summary: dict[str, Any], figures: str) -> str:
         late = sac["last_walks"]
         rs = summary["robot"].get("sac")
         lines += [
-            f"SAC's last 20 walks of its {b['sac_steps']} steps ({_s(sac['walks_run'])} "
-            f"walks in all): success {_r(late['success_rate'])} on ideal kinematics"
-            + (f", {_r(rs['last_walks']['success_rate'])} on the robot" if rs else "")
-            + f"; intrusion rate {_r(late['intrusion_rate'])}"
-            + (f" and {_r(rs['last_walks']['intrusion_rate'])}" if rs else "") + ".",
+            f"SAC's last 20 walks of its {b['sac_steps']} steps ({spread(sac['walks_run'], IQR)} "
+            f"walks in all): success {fixed(late['success_rate'])} on ideal kinematics"
+            + (f", {fixed(rs['last_walks']['success_rate'])} on the robot" if rs else "")
+            + f"; intrusion rate {fixed(late['intrusion_rate'])}"
+            + (f" and {fixed(rs['last_walks']['intrusion_rate'])}" if rs else "") + ".",
             "",
         ]
     lines += ["## One learner for everyone, or one per person", ""]
@@ -314,12 +305,13 @@ def render(summary: dict[str, Any], figures: str) -> str:
         pp = summary[f"{plant}_per_person"]
         lines.append(
             f"- {plant}: over {pp['people']} people, each person's mean comfort over their "
-            f"meetings is {_s(pp['shared_comfort'], 2)} with the shared learner and "
-            f"{_s(pp['own_comfort'], 2)} with their own; shared less own "
-            f"{_s(pp['comfort_shared_minus_own'], 3)}, the shared learner better for "
-            f"{_r(pp['shared_better_share'])} of people. Success per person: shared "
-            f"{_s(pp['shared_success'], 2)}, own {_s(pp['own_success'], 2)}; the oracle's "
-            f"comfort {_s(pp['oracle_comfort'], 2)}, the rule's {_s(pp['rule_comfort'], 2)}.")
+            f"meetings is {spread(pp['shared_comfort'], IQR, 2)} with the shared learner and "
+            f"{spread(pp['own_comfort'], IQR, 2)} with their own; shared less own "
+            f"{spread(pp['comfort_shared_minus_own'], IQR, 3)}, the shared learner better for "
+            f"{fixed(pp['shared_better_share'])} of people. Success per person: shared "
+            f"{spread(pp['shared_success'], IQR, 2)}, own {spread(pp['own_success'], IQR, 2)}; "
+            f"the oracle's comfort {spread(pp['oracle_comfort'], IQR, 2)}, the rule's "
+            f"{spread(pp['rule_comfort'], IQR, 2)}.")
     lines += [
         "",
         "The shared learner has met every person before a person's own learner has met "
@@ -328,13 +320,13 @@ def render(summary: dict[str, Any], figures: str) -> str:
         "learn is each person's side: its state is its place in the person's frame, which "
         "does not tell people apart, so it settles on one side for everyone"
         + _sides(summary) + ". In the second half of the walks it passes on the person's "
-        f"side in {_r(summary['ideal']['uwl-shared']['second_half']['preferred_side'])} of "
+        f"side in {fixed(summary['ideal']['uwl-shared']['second_half']['preferred_side'])} of "
         "walks on ideal kinematics and "
-        f"{_r(summary['robot']['uwl-shared']['second_half']['preferred_side'])} on the "
+        f"{fixed(summary['robot']['uwl-shared']['second_half']['preferred_side'])} on the "
         "robot; the rule, always right, in "
-        f"{_r(summary['ideal']['rule']['second_half']['preferred_side'])}; the per-person "
-        f"learners in {_r(summary['ideal']['uwl-per-person']['second_half']['preferred_side'])};"
-        f" the oracle in {_r(summary['ideal']['oracle']['second_half']['preferred_side'])}. "
+        f"{fixed(summary['ideal']['rule']['second_half']['preferred_side'])}; the per-person "
+        f"learners in {fixed(summary['ideal']['uwl-per-person']['second_half']['preferred_side'])};"
+        f" the oracle in {fixed(summary['ideal']['oracle']['second_half']['preferred_side'])}. "
         "Comfort and success, as defined here, are the zones' and do not count the side; "
         "the side costs reward levels only.",
         "",

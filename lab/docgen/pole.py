@@ -22,6 +22,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
+from lab.docgen.format import NONE, RANGE, grouped, plural, sig, spread
 from lab.reproduce import ReproduceOptions
 from uwl.checkpoint import atomic_write_bytes
 
@@ -38,24 +39,16 @@ COLOURS = {"A": "tab:blue", "A-no-8-7": "tab:cyan", "AR": "tab:red", "AR-no-8-7"
            "AR-adv-track": "tab:olive", "AR-adv-ceiling": "tab:olive"}
 
 
-def _fmt(value: float | None, digits: int = 0) -> str:
-    if value is None:
-        return "—"
-    return f"{value:,.{digits}f}"
-
-
-def _spread(stats: dict[str, Any], digits: int = 0) -> str:
-    if not stats or stats.get("median") is None:
-        return "—"
-    return (f"{_fmt(stats['median'], digits)} [{_fmt(stats['min'], digits)}, "
-            f"{_fmt(stats['max'], digits)}]")
+def _range(stats: dict[str, Any] | None, digits: int = 0) -> str:
+    """This page's spreads: ``median [min, max]``, thousands separated."""
+    return spread(stats, RANGE, digits, "grouped")
 
 
 def _sac_bound(sac: dict[str, Any] | None, budget: int) -> str:
     if not sac or sac["steps_to_balance"]["median"] is None:
         return " SAC did not balance either, so no ratio of the two exists."
     med = sac["steps_to_balance"]["median"]
-    return (f" SAC balanced on {sac['balanced']} of {_seeds(len(sac['seeds']))} after a "
+    return (f" SAC balanced on {sac['balanced']} of {plural(len(sac['seeds']), 'seed')} after a "
             f"median {med:,.0f} environment steps, so SAC's steps over uwl's are below "
             f"{med / budget:.2f}, against the target of at least 5.")
 
@@ -127,14 +120,6 @@ def _sac_rerun(summary: dict[str, Any]) -> list[str]:
                  f"episode are at least the {least:,} it had run: at least "
                  f"{least / max(before, 1):.1f} times uwl's median {before:,.0f}.")
     return [text, ""]
-
-
-def _seeds(n: int) -> str:
-    return f"{n} seed" if n == 1 else f"{n} seeds"
-
-
-def _sci(value: float | None) -> str:
-    return "—" if value is None else f"{value:.3g}"
 
 
 # -- figures -------------------------------------------------------------------------------------
@@ -259,9 +244,9 @@ def _row(name: str, c: dict[str, Any], labels: dict[str, str], lqr_regret: float
     regret = c["regret_per_step"]["median"]
     ratio = (regret / lqr_regret) if (regret is not None and lqr_regret) else None
     return (f"| {labels[name]} | {len(c['seeds'])} | {c['balanced']} | "
-            f"{_spread(c['falls_before'])} | {_spread(c['steps_to_balance'])} | "
-            f"{_spread(c['longest'])} | {_sci(regret)} | "
-            f"{_fmt(ratio, 0) if ratio is not None else '—'} |")
+            f"{_range(c['falls_before'])} | {_range(c['steps_to_balance'])} | "
+            f"{_range(c['longest'])} | {sig(regret)} | "
+            f"{grouped(ratio, 0)} |")
 
 
 def _held_out(c: dict[str, Any]) -> tuple[int, int]:
@@ -278,9 +263,9 @@ def _foresight_row(name: str, c: dict[str, Any], labels: dict[str, str],
     ratio = (regret / lqr_regret) if (regret is not None and lqr_regret) else None
     bal, held = _held_out(c)
     return (f"| {labels[name]} | {len(c['seeds'])} | {c['balanced']} | {bal} of {held} | "
-            f"{_spread(c['falls_before'])} | {_spread(c['steps_to_balance'])} | "
-            f"{_spread(c.get('steps_before', {}))} | {_spread(c['longest'])} | "
-            f"{_sci(regret)} | {_fmt(ratio, 0) if ratio is not None else '—'} |")
+            f"{_range(c['falls_before'])} | {_range(c['steps_to_balance'])} | "
+            f"{_range(c.get('steps_before', {}))} | {_range(c['longest'])} | "
+            f"{sig(regret)} | {grouped(ratio, 0)} |")
 
 
 
@@ -325,8 +310,8 @@ def render_foresight(summary: dict[str, Any]) -> list[str]:
         f"{held}."
         + (f" It needed a median {med:,.0f} environment steps to the end of its first full "
            f"episode, {before:,.0f} of them before that episode began "
-           f"({_spread(adv['steps_before'])} over seeds), after "
-           f"{_fmt(adv['falls_before']['median'])} falls." if med is not None else ""))
+           f"({_range(adv['steps_before'])} over seeds), after "
+           f"{grouped(adv['falls_before']['median'])} falls." if med is not None else ""))
     add("")
     if sac and med is not None and sac["steps_to_balance"]["median"] is not None:
         smed = sac["steps_to_balance"]["median"]
@@ -343,8 +328,8 @@ def render_foresight(summary: dict[str, Any]) -> list[str]:
             f"{smed:,.0f}. Counting the steps before the first full episode began, where "
             f"the learning happens, SAC needed {sbefore:,.0f} and uwl {before:,.0f}: "
             f"**{sbefore / max(before, 1):.1f} times** fewer for uwl. SAC fell "
-            f"{_fmt(sac['falls_before']['median'])} times before balancing, uwl "
-            f"{_fmt(adv['falls_before']['median'])}.")
+            f"{grouped(sac['falls_before']['median'])} times before balancing, uwl "
+            f"{grouped(adv['falls_before']['median'])}.")
         add("")
     lines.extend(_sac_rerun(summary))
     if track:
@@ -379,9 +364,9 @@ def render_foresight(summary: dict[str, Any]) -> list[str]:
     lqr4_regret = lqr4["regret_per_step"]["median"] if lqr4 else None
     if lqr_regret and sac:
         add(f"Regret per step under (8-10), against LQR's: uwl "
-            f"{_sci(adv['regret_per_step']['median'])} "
+            f"{sig(adv['regret_per_step']['median'])} "
             f"({adv['regret_per_step']['median'] / lqr_regret:,.0f} times LQR's), SAC "
-            f"{_sci(sac['regret_per_step']['median'])} "
+            f"{sig(sac['regret_per_step']['median'])} "
             f"({sac['regret_per_step']['median'] / lqr_regret:,.0f} times), over every "
             f"step of a run, falls included.")
         add("")
@@ -517,8 +502,8 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
             f"approach the controller that picks, each step, the force whose next state has "
             f"the best reward (8-10). That controller, given the exact model and up to "
             f"{GREEDY_EPISODES} episodes per seed, balanced for a median of "
-            f"{_fmt(greedy['longest']['median'])} steps in its longest episode "
-            f"(range {_fmt(greedy['longest']['min'])}-{_fmt(greedy['longest']['max'])} over "
+            f"{grouped(greedy['longest']['median'])} steps in its longest episode "
+            f"(range {grouped(greedy['longest']['min'])}-{grouped(greedy['longest']['max'])} over "
             f"seeds) {verdict}.")
         add("")
         an = summary.get("analysis")
@@ -564,11 +549,12 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         med = sac["steps_to_balance"]["median"]
         add(f"SAC (stable-baselines3 {summary.get('sb3_version', '')} defaults, rewarded by "
             f"the level r(x) of (8-10) each step, its best form here) ran on "
-            f"{_seeds(len(sac['seeds']))} with a budget of {summary['sac_budget']:,} steps; "
+            f"{plural(len(sac['seeds']), 'seed')} with a budget of {summary['sac_budget']:,} "
+            "steps; "
             + (f"it balanced on {sac['balanced']}, after a median {med:,.0f} environment "
                f"steps. " if med is not None else "it did not balance within the budget. ")
-            + f"Its compute per step: {_fmt(sac.get('s_per_step_median'), 4)} s, against "
-            + f"uwl A-R's {_fmt(_per_step(configs.get('AR')), 4)} s, on the same shared CPU.")
+            + f"Its compute per step: {grouped(sac.get('s_per_step_median'), 4)} s, against "
+            + f"uwl A-R's {grouped(_per_step(configs.get('AR')), 4)} s, on the same shared CPU.")
         add("")
         sac_falls = sac["falls_before"]["median"]
         if med is not None:
@@ -588,14 +574,14 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
                 if c["balanced"] == len(c["seeds"]):
                     steps = c["steps_to_balance"]["median"]
                     sr = f"{med / steps:.2f}"
-                    fcell = _fmt(fr, 2) if fr is not None else "—"
+                    fcell = grouped(fr, 2)
                 elif c["balanced"] == 0:
                     sr = f"< {med / budget:.2f}"
-                    fcell = f"> {fr:.1f}" if fr is not None else "—"
+                    fcell = f"> {fr:.1f}" if fr is not None else NONE
                 else:
                     sr = (f"{c['balanced']}/{len(c['seeds'])} balanced; "
                           f"{med / c['steps_to_balance']['median']:.2f} on those")
-                    fcell = _fmt(fr, 2) if fr is not None else "—"
+                    fcell = grouped(fr, 2)
                 add(f"| {labels[name]} | {sr} | {fcell} |")
         else:
             add("Ratios of steps to balance, SAC over uwl: undefined, since SAC did not "
@@ -621,9 +607,9 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         u87 = [float(r.get("updates", {}).get("8-7", 0)) for r in runs]
         add(f"| {'A-R' if name.startswith('AR') else 'A'} | "
             f"{'8-6' if 'no-8-7' in name else '8-6 + 8-7'} | {len(runs)} | "
-            f"{_spread(c['longest'])} | {_fmt(float(np.median(mean_ep)), 1)} | "
-            f"{_fmt(float(np.median(pats)))} | {_fmt(float(np.median(u86)))} | "
-            f"{_fmt(float(np.median(u87)))} |")
+            f"{_range(c['longest'])} | {grouped(float(np.median(mean_ep)), 1)} | "
+            f"{grouped(float(np.median(pats)))} | {grouped(float(np.median(u86)))} | "
+            f"{grouped(float(np.median(u87)))} |")
     add("")
     compared = [n for n in ("A", "A-no-8-7", "AR", "AR-no-8-7") if n in configs]
     add("Medians over seeds.")
@@ -681,14 +667,14 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         "steps, probes, and the probing and memory rules that came with hindsight, "
         "`docs/choices.md`; hindsight itself is off on a plant whose state a step cannot "
         "move anywhere) for System A and A-R, with rule 8-7 through (8-9) and with "
-        f"rule 8-6 alone, on {_seeds(count('AR'))}; the thesis's faithful method on "
-        f"{_seeds(count('AR-faithful'))}; A-R with momentum {MOMENTUM} inside both threads "
-        f"on {_seeds(count('AR-momentum'))}; the 4-state variant with A-R on "
-        f"{_seeds(count('AR-track'))} (the "
+        f"rule 8-6 alone, on {plural(count('AR'), 'seed')}; the thesis's faithful method on "
+        f"{plural(count('AR-faithful'), 'seed')}; A-R with momentum {MOMENTUM} inside both threads "
+        f"on {plural(count('AR-momentum'), 'seed')}; the 4-state variant with A-R on "
+        f"{plural(count('AR-track'), 'seed')} (the "
         "extra variants on fewer seeds for compute). The weights carry over from episode "
         "to episode; nothing is reset or pre-trained.")
     add(f"- **SAC**: stable-baselines3 defaults on `uwl/CartPoleForce-v0`, same starts, "
-        f"falls and episode length, on {_seeds(count('sac'))} (for compute: it costs "
+        f"falls and episode length, on {plural(count('sac'), 'seed')} (for compute: it costs "
         f"several times uwl's per step, measured above), stopped at its first full "
         f"episode; the step budget was {summary['sac_budget']:,}.")
     add("- **With foresight**: the teacher's ΔR is of the Lyapunov reward; the regret, as for "

@@ -15,11 +15,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from lab.docgen.format import percent
 from uwl.checkpoint import atomic_write_bytes
-
-
-def _pct(v: float) -> str:
-    return f"{100 * v:.0f}%"
 
 
 def _fuzz(f: dict[str, Any]) -> list[str]:
@@ -127,7 +124,7 @@ def _noisy(n: dict[str, Any]) -> list[str]:
     for r in n["rows"]:
         comp = ("never" if r["competence"] is None else
                 f"{r['competence']:.1f} ({r['competent']}/{len(r['seeds'])})")
-        lines.append(f"| {_pct(r['wrong'])} | {r['delay']} | {_pct(r['rate'])} | "
+        lines.append(f"| {percent(r['wrong'])} | {r['delay']} | {percent(r['rate'])} | "
                      f"{r['success']:.2f} | {comp} |")
     return lines
 

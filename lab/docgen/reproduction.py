@@ -31,6 +31,7 @@ from functools import partial
 from pathlib import Path
 from typing import Any
 
+from lab.docgen.format import FULL, NONE, auto, spread
 from lab.reproduce import ReproduceOptions, reproduce
 from lab.reproduce.common import VARIANTS, Variant
 from uwl.checkpoint import atomic_write_bytes
@@ -102,34 +103,12 @@ def run_all(runs: Path, seeds: int, jobs: int, quick: bool = False,
 
 
 # -- formatting ------------------------------------------------------------------------------
-def _num(v: Any) -> str:
-    if v is None:
-        return "-"
-    if isinstance(v, bool):
-        return "yes" if v else "no"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if not math.isfinite(v):
-            return "-"
-        if v != 0 and (abs(v) < 1e-2 or abs(v) >= 1e4):
-            return f"{v:.2e}"
-        return f"{v:.3g}"
-    if isinstance(v, list):
-        return "[" + ", ".join(_num(x) for x in v) + "]"
-    return str(v)
-
-
 def _spread(s: dict[str, Any] | None) -> str:
-    """``median (IQR q25-q75; range min-max; n)``."""
-    if not s:
-        return "-"
-    if "median" not in s:
-        return ", ".join(f"{k} {_num(v)}" for k, v in s.items())
-    if s.get("n", 0) == 0:
-        return "no value (n = 0)"
-    return (f"**{_num(s['median'])}** (IQR {_num(s['q25'])} to {_num(s['q75'])}; range "
-            f"{_num(s['min'])} to {_num(s['max'])}; n = {s['n']})")
+    """A spread in :data:`~lab.docgen.format.FULL`; a dict of values that is no spread as
+    ``key value, ...``."""
+    if s and "median" not in s:
+        return ", ".join(f"{k} {auto(v)}" for k, v in s.items())
+    return spread(s, FULL, number="auto")
 
 
 def _measured(m: dict[str, Any]) -> str:
@@ -138,7 +117,7 @@ def _measured(m: dict[str, Any]) -> str:
     parts = []
     for k, v in m.items():
         parts.append(f"{k.replace('_', ' ')}: " + (_spread(v) if isinstance(v, dict)
-                                                    else f"**{_num(v)}**"))
+                                                    else f"**{auto(v)}**"))
     return "; ".join(parts)
 
 
@@ -182,12 +161,12 @@ def corridor_contrasts(a: dict[str, Any] | None, ar: dict[str, Any] | None
     return [
         {"claim": "A-R succeeds on more lower walks than A",
          "thesis": "A-R: 18 of 20 lower walks succeed; A: the desired performance is not "
-         "reached", "measured": f"median lower successes A-R {_num(med_ar)} against A "
-         f"{_num(med_a)} (one-sided Mann-Whitney p = {_num(p)})",
+         "reached", "measured": f"median lower successes A-R {auto(med_ar)} against A "
+         f"{auto(med_a)} (one-sided Mann-Whitney p = {auto(p)})",
          "verdict": "reproduced" if clearly else "not reproduced"},
         {"claim": "A-R keeps the upper peak as A does",
          "thesis": "A-R's upper surface is as close to the old one as A's",
-         "measured": "median retention MSE of A-R over A's, per axis: " + _num(ratios),
+         "measured": "median retention MSE of A-R over A's, per axis: " + auto(ratios),
          "verdict": "reproduced" if all(r is not None and r <= 2 for r in ratios)
          else "not reproduced"},
     ]
@@ -202,7 +181,7 @@ def _contrast_rows(contrasts: list[dict[str, Any]], alt: list[dict[str, Any]] | 
         row = [c["claim"], c["thesis"], c["measured"], _verdict(c["verdict"])]
         if alt is not None:
             o = others.get(c["claim"])
-            row += [o["measured"], _verdict(o["verdict"])] if o else ["-", "-"]
+            row += [o["measured"], _verdict(o["verdict"])] if o else [NONE, NONE]
         rows.append(row)
     return rows
 
@@ -243,7 +222,7 @@ def _claims_rows(summary: dict[str, Any], other: dict[str, Any] | None = None
         row = [c["claim"], c["thesis"], _claim_value(c), _verdict(c["verdict"])]
         if other is not None:
             o = others.get(c["claim"])
-            row += [_claim_value(o), _verdict(o["verdict"])] if o else ["-", "-"]
+            row += [_claim_value(o), _verdict(o["verdict"])] if o else [NONE, NONE]
         rows.append(row)
     return rows
 
@@ -338,7 +317,7 @@ def _details(name: str, s: dict[str, Any]) -> list[str]:
         for system, v in m.get("systems", {}).items():
             for k, val in v.items():
                 rows.append([f"{system}: {k.replace('_', ' ')}",
-                             _spread(val) if isinstance(val, dict) else _num(val)])
+                             _spread(val) if isinstance(val, dict) else auto(val)])
         for k, val in m.get("retention_ratios", {}).items():
             rows.append([k.replace("_", " "), _spread(val)])
         u = m.get("upper_success_rate_from_walk_2")
@@ -347,15 +326,15 @@ def _details(name: str, s: dict[str, Any]) -> list[str]:
         for phase, v in m.items():
             for k, val in v.items():
                 if k == "route":
-                    rows.append([f"{phase}: route", f"goal {_num(val['goal_mm'])} mm, "
-                                 f"keep-out radius {_num(val['keep_out_mm'])} mm"])
+                    rows.append([f"{phase}: route", f"goal {auto(val['goal_mm'])} mm, "
+                                 f"keep-out radius {auto(val['keep_out_mm'])} mm"])
                     continue
                 rows.append([f"{phase}: {k.replace('_', ' ')}",
-                             _spread(val) if isinstance(val, dict) else _num(val)])
+                             _spread(val) if isinstance(val, dict) else auto(val)])
     else:
         for k, val in m.items():
             rows.append([k.replace("_", " "), _spread(val) if isinstance(val, dict)
-                         else _num(val)])
+                         else auto(val)])
     return _table(rows, ["measurement", "median over seeds (spread)"])
 
 
@@ -464,7 +443,7 @@ def write_page(runs: Path, docs: Path, other: Path | None = None,
                                    "progress_mm", "still_mm", "near_goal_reward",
                                    "lower_seed_offset")
                  if k in s}
-        lines.append("- Budget: " + ", ".join(f"{k} {_num(v)}" for k, v in
+        lines.append("- Budget: " + ", ".join(f"{k} {auto(v)}" for k, v in
                                                {**budget, **extra}.items()))
         lines += ["", *_table(_claims_rows(s, alt.get(n) or ({} if shown_alt else None)),
                               header)]

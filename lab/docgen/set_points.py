@@ -22,6 +22,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
+from lab.docgen.format import NONE, RANGE, fixed, spread
 from uwl.checkpoint import atomic_write_bytes
 
 DPI = 80
@@ -79,20 +80,8 @@ def plot_successes(summary: dict[str, Any], path: Path) -> Path:
     return path
 
 
-def _steps(stats: dict[str, Any]) -> str:
-    if stats.get("median") is None:
-        return "—"
-    return f"{stats['median']:,.0f} [{stats['min']:,.0f}, {stats['max']:,.0f}]"
-
-
-def _regret(value: float | None) -> str:
-    return "—" if value is None else f"{value:.3f}"
-
-
 def _ratio(value: float | None, lqr: float | None) -> str:
-    if value is None or lqr is None or lqr <= 0:
-        return "—"
-    return f"{value / lqr:.1f}"
+    return fixed(value / lqr, 1) if value is not None and lqr is not None and lqr > 0 else NONE
 
 
 def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
@@ -136,8 +125,8 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
         regret = v.get("regret_per_step")
         add(f"| {PLANTS[v['plant']]} | {LABELS[v['method']]} | {len(v['seeds'])} | "
             f"{v['competent']} | {v['competent_held_out']} of {v['held_out']} | "
-            f"{_steps(v['steps_to_competence'])} | {v['success_rate']:.0%} | "
-            f"{v['last_rate']:.0%} | {_regret(regret)} | {_ratio(regret, lqr)} |")
+            f"{spread(v['steps_to_competence'], RANGE, 0, 'grouped')} | {v['success_rate']:.0%} | "
+            f"{v['last_rate']:.0%} | {fixed(regret, 3)} | {_ratio(regret, lqr)} |")
     add("")
     add("Steps to competence: median [min, max] over the seeds that got there. Regret per "
         "step: `Σ (1 - r)` over every step the method ran, divided by those steps, the "

@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from lab.docgen.format import QUARTILES, spread, trimmed
 from lab.reproduce.teachers import CHANGE, METHODS, PEOPLE
 from uwl.checkpoint import atomic_write_bytes
 
@@ -25,11 +26,6 @@ PLACES = {
 """What each preference asks, in words."""
 
 
-def _num(v: float | None, digits: int = 2) -> str:
-    return "–" if v is None else f"{v:.{digits}f}".rstrip("0").rstrip(".") if digits else \
-        f"{v:.0f}"
-
-
 def _verdict(value: float | None, target: float, at_least: bool) -> str:
     """``"met"`` or ``"missed"``: ``value`` at least (or at most) ``target``; ``None``
     (never got there) misses an upper bound."""
@@ -41,16 +37,16 @@ def _verdict(value: float | None, target: float, at_least: bool) -> str:
 def _walks(cell: dict[str, Any]) -> str:
     med = cell["walks_to_competence_median"]
     share = cell["competent_share"]
-    return f"{'never' if med is None else _num(med, 1)} ({_num(share * 100, 0)}%)"
+    return f"{'never' if med is None else trimmed(med, 1)} ({trimmed(share * 100, 0)}%)"
 
 
 def _success(cell: dict[str, Any]) -> str:
     s = cell["success_2_on"]
-    return f"{_num(s['median'])} [{_num(s['q25'])}, {_num(s['q75'])}]"
+    return spread(s, QUARTILES, 2, number="trimmed")
 
 
 def _clicks(cell: dict[str, Any]) -> str:
-    return _num(cell["clicks_to_competence"]["median"], 0)
+    return trimmed(cell["clicks_to_competence"]["median"], 0)
 
 
 def ratio_text(name: str, a: float | None, b: float | None, what: str,
@@ -80,9 +76,9 @@ def ratio_text(name: str, a: float | None, b: float | None, what: str,
         bound = ("" if budget is None or not a else
                  f"; it needs more than the {budget} walks, so at least "
                  f"{budget / a:.2f} times uwl's")
-        return (f"{name} did not become competent on the median seed (uwl: {_num(a, 1)} "
+        return (f"{name} did not become competent on the median seed (uwl: {trimmed(a, 1)} "
                 f"{what}{bound})")
-    return f"{name} needs {b / a:.2f} times uwl's {what} ({_num(b, 1)} against {_num(a, 1)})"
+    return f"{name} needs {b / a:.2f} times uwl's {what} ({trimmed(b, 1)} against {trimmed(a, 1)})"
 
 
 def page(summary: dict[str, Any]) -> str:
@@ -177,7 +173,7 @@ def _tables(pref: str, table: dict[str, Any], change: dict[str, Any]) -> list[st
     for m in METHODS:
         b, a = change[m]["before"], change[m]["after"]
         lines.append(f"| {m} | {_walks(b)} | {_walks(a)} | "
-                     f"{_num(a['steps_to_competence']['median'], 0)} | {_clicks(a)} | "
+                     f"{trimmed(a['steps_to_competence']['median'], 0)} | {_clicks(a)} | "
                      f"{_success(a)} |")
     return lines
 
@@ -202,8 +198,8 @@ def clicks_ratio_text(u: dict[str, Any], t: dict[str, Any]) -> str:
     text = ratio_text("TAMER", a, None, "clicks")
     if a is None:
         return text
-    return (f"{text}; on the {_num(t['competent_share'] * 100, 0)}% of seeds where it did, "
-            f"it needed a median {_num(b, 1)} clicks, {b / a:.2f} times uwl's")
+    return (f"{text}; on the {trimmed(t['competent_share'] * 100, 0)}% of seeds where it did, "
+            f"it needed a median {trimmed(b, 1)} clicks, {b / a:.2f} times uwl's")
 
 
 def _targets(pref: str, table: dict[str, Any], change: dict[str, Any], walks: int
@@ -215,7 +211,7 @@ def _targets(pref: str, table: dict[str, Any], change: dict[str, Any], walks: in
     lines = [
         "", f"On `{pref}`:", "",
         f"- Person clicking on 5% of steps, 0-3 s late, 10% wrong: uwl's median success "
-        f"over walks 2-40 is {_num(u['success_2_on']['median'], 3)} (target at least 0.9: "
+        f"over walks 2-40 is {trimmed(u['success_2_on']['median'], 3)} (target at least 0.9: "
         f"{_verdict(u['success_2_on']['median'], 0.9, True)}), median walks to competence "
         f"{_walks(u)} (target: by walk 10: "
         f"{_verdict(u['walks_to_competence_median'], 10, False)}).",
