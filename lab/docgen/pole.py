@@ -22,6 +22,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
+from lab.docgen import pages
 from lab.docgen.format import NONE, RANGE, grouped, plural, sig, spread
 from lab.reproduce import ReproduceOptions
 from uwl.checkpoint import atomic_write_bytes
@@ -239,34 +240,12 @@ def plot_references(path: Path, steps: int = 150) -> Path:
 
 
 # -- the report ------------------------------------------------------------------------------------
-def _row(name: str, c: dict[str, Any], labels: dict[str, str], lqr_regret: float | None
-         ) -> str:
-    regret = c["regret_per_step"]["median"]
-    ratio = (regret / lqr_regret) if (regret is not None and lqr_regret) else None
-    return (f"| {labels[name]} | {len(c['seeds'])} | {c['balanced']} | "
-            f"{_range(c['falls_before'])} | {_range(c['steps_to_balance'])} | "
-            f"{_range(c['longest'])} | {sig(regret)} | "
-            f"{grouped(ratio, 0)} |")
-
-
 def _held_out(c: dict[str, Any]) -> tuple[int, int]:
     from lab.reproduce.ch8_pole import CHOICE_SEEDS
 
     runs = {int(s): r for s, r in c["runs"].items()}
     held = [r for s, r in runs.items() if s not in CHOICE_SEEDS]
     return sum(1 for r in held if r["balanced"]), len(held)
-
-
-def _foresight_row(name: str, c: dict[str, Any], labels: dict[str, str],
-                   lqr_regret: float | None) -> str:
-    regret = c["regret_per_step"]["median"]
-    ratio = (regret / lqr_regret) if (regret is not None and lqr_regret) else None
-    bal, held = _held_out(c)
-    return (f"| {labels[name]} | {len(c['seeds'])} | {c['balanced']} | {bal} of {held} | "
-            f"{_range(c['falls_before'])} | {_range(c['steps_to_balance'])} | "
-            f"{_range(c.get('steps_before', {}))} | {_range(c['longest'])} | "
-            f"{sig(regret)} | {grouped(ratio, 0)} |")
-
 
 
 def _dither_line(row: dict[str, Any] | None) -> str:
@@ -277,21 +256,20 @@ def _dither_line(row: dict[str, Any] | None) -> str:
     return (f": with it they balanced on {row['balanced']} of {len(row['seeds'])} seeds"
             + (f" (held out: {balanced} of {held})" if row["balanced"] else ""))
 
-def render_foresight(summary: dict[str, Any]) -> list[str]:
-    """The section on the runs with foresight: the verdict, the parts one by one."""
+def render_foresight(summary: dict[str, Any]) -> dict[str, Any] | None:
+    """What the section on the runs with foresight shows (the verdict, the parts one by
+    one), for the template; ``None`` where the advantage rule was not run."""
     from lab.reproduce.ch8_pole import CEILING, CHOICE_SEEDS, DITHER, LYAPUNOV_SCALE
 
     configs: dict[str, Any] = summary["configs"]
     labels: dict[str, str] = summary["labels"]
     full = int(summary["episode_steps"])
     budget = int(summary["uwl_budget"])
-    lines: list[str] = []
-    add = lines.append
+    out: dict[str, Any] = {}
+    notes: list[str] = []  # the paragraphs after the answer, each where its runs exist
     adv, track, sac = configs.get("AR-adv"), configs.get("AR-adv-track"), configs.get("sac")
     if adv is None:
-        return lines
-    add("## The answer")
-    add("")
+        return None
     n = len(adv["seeds"])
     med = adv["steps_to_balance"]["median"]
     before = adv.get("steps_before", {}).get("median")
@@ -300,7 +278,7 @@ def render_foresight(summary: dict[str, Any]) -> list[str]:
                "pole.**" if adv["balanced"] >= 0.8 * n else
                f"**The target is not met: {adv['balanced']} of {n} seeds, against 8 of "
                f"10.**")
-    add(f"{verdict} "
+    out["answer"] = (f"{verdict} "
         f"uwl A-R with the advantage rule and dither of `uwl.selection` "
         f"(`LearnerConfig(selection=\"advantage\", dither={DITHER})`), taught by the "
         f"Lyapunov reward of the linearised cart-pole (`uwl.rewards.lyapunov_reward`, "
@@ -312,13 +290,12 @@ def render_foresight(summary: dict[str, Any]) -> list[str]:
            f"episode, {before:,.0f} of them before that episode began "
            f"({_range(adv['steps_before'])} over seeds), after "
            f"{grouped(adv['falls_before']['median'])} falls." if med is not None else ""))
-    add("")
     if sac and med is not None and sac["steps_to_balance"]["median"] is not None:
         smed = sac["steps_to_balance"]["median"]
         sbefore = sac.get("steps_before", {}).get("median")
         ratio = smed / med
         reread = any("reused_from" in r for r in sac["runs"].values())
-        add(f"Against SAC on the same starts ({len(sac['seeds'])} seeds"
+        notes.append(f"Against SAC on the same starts ({len(sac['seeds'])} seeds"
             + (", its records read back from the earlier run of this protocol" if reread
                else "") + "): SAC needed a median "
             f"{smed:,.0f} environment steps to the end of its first full episode, so SAC's "
@@ -330,23 +307,24 @@ def render_foresight(summary: dict[str, Any]) -> list[str]:
             f"**{sbefore / max(before, 1):.1f} times** fewer for uwl. SAC fell "
             f"{grouped(sac['falls_before']['median'])} times before balancing, uwl "
             f"{grouped(adv['falls_before']['median'])}.")
-        add("")
-    lines.extend(_sac_rerun(summary))
+    notes += [p for p in _sac_rerun(summary) if p]
     if track:
         tmed = track["steps_to_balance"]["median"]
         tb, th = _held_out(track)
-        add(f"On the 4-state cart-pole on its track (the cart's position in the state and "
+        notes.append(
+            f"On the 4-state cart-pole on its track (the cart's position in the state and "
             f"the reward, the track's end a fall) the same configuration balanced on "
             f"{track['balanced']} of {len(track['seeds'])} seeds (target: 6 of 10; held "
             f"out: {tb} of {th})"
             + (f", after a median {tmed:,.0f} environment steps." if tmed is not None
                else "."))
-        add("")
     ceiling, ceiling_track = configs.get("AR-adv-ceiling"), configs.get("AR-adv-ceiling-track")
     if ceiling:
         cmed = ceiling["steps_to_balance"]["median"]
-        add(f"With the advantage rule's targets kept within {CEILING:g} K (`advantage_ceiling`, "
-            f"chosen on the set points' pendulum, seeds none of which are these; see "
+        notes.append(
+            f"With the advantage rule's targets kept within {CEILING:g} K "
+            f"(`advantage_ceiling`, chosen on the set points' pendulum, seeds none of which "
+            f"are these; see "
             f"[choices](choices.md#set-points-the-advantage-rules-ceiling)), the same "
             f"configuration balanced on {ceiling['balanced']} of {len(ceiling['seeds'])} "
             f"seeds"
@@ -357,59 +335,222 @@ def render_foresight(summary: dict[str, Any]) -> list[str]:
                f"{len(ceiling_track['seeds'])}" if ceiling_track else "")
             + ": the ceiling does not hurt the pole. The answer above stays with the "
             "configuration chosen on the pole's own seeds.")
-        add("")
     lqr = configs.get("lqr-3")
     lqr_regret = lqr["regret_per_step"]["median"] if lqr else None
     lqr4 = configs.get("lqr-4")
     lqr4_regret = lqr4["regret_per_step"]["median"] if lqr4 else None
     if lqr_regret and sac:
-        add(f"Regret per step under (8-10), against LQR's: uwl "
+        notes.append(f"Regret per step under (8-10), against LQR's: uwl "
             f"{sig(adv['regret_per_step']['median'])} "
             f"({adv['regret_per_step']['median'] / lqr_regret:,.0f} times LQR's), SAC "
             f"{sig(sac['regret_per_step']['median'])} "
             f"({sac['regret_per_step']['median'] / lqr_regret:,.0f} times), over every "
             f"step of a run, falls included.")
-        add("")
-    add("Why it works, in two parts. The reward: the one-step greedy controller of (8-10) "
-        "falls (below), and the targets of any rule that keeps the move with the best "
-        "one-step ΔR approach it. The Lyapunov reward `exp(-xᵀPx / s)`, with `P` from the "
-        "discrete Riccati equation of the linearised model, has a greedy controller that "
-        "stabilises: LQR's force lowers `V = xᵀPx` wherever it is feasible, and the greedy "
-        "force lowers it at least as much."
-        + (f" Measured: the one-step greedy controller on it, with the exact model, balanced "
-           f"on {configs['greedy-lyapunov']['balanced']} of "
-           f"{len(configs['greedy-lyapunov']['seeds'])} seeds." if "greedy-lyapunov" in
-           configs else "")
-        + " The data: with that reward rules 8-6 and 8-7 alone still fall (table), since on "
-        "a plant whose state moves on every step, ΔR across the states of one cell measures "
-        "mostly where in the cell the plant was, and a continuous reward is never quiet, "
-        "so the probes never fire. Dither, Gaussian noise on every move, gives the rules "
-        "other moves to compare"
-        + _dither_line(configs.get("AR-lyap-dither"))
-        + "; the advantage rule compares each move's ΔR with the average ΔR of its cell's "
-        "moves (what the cell's current output achieves there) and moves the target a "
-        "share of the way towards a move that beats it.")
-    add("")
-    add(f"Each part on its own, same starts, uwl A-R; held out: the seeds other than "
-        f"{', '.join(str(s) for s in CHOICE_SEEDS)}, on which s, the dither and the shares "
-        "were chosen. Medians [min, max] over seeds; steps before: the environment steps "
-        "before the first full episode began.")
-    add("")
-    add("| controller | seeds | balanced | held out | falls before the first full episode "
-        "(or in all) | env steps to it | steps before it | longest episode | regret per "
-        "step | regret / LQR's |")
-    add("|---|---|---|---|---|---|---|---|---|---|")
+    out["greedy_lyapunov"] = (
+        f" Measured: the one-step greedy controller on it, with the exact model, balanced "
+        f"on {configs['greedy-lyapunov']['balanced']} of "
+        f"{len(configs['greedy-lyapunov']['seeds'])} seeds." if "greedy-lyapunov" in configs
+        else "")
+    out["dither"] = _dither_line(configs.get("AR-lyap-dither"))
+    out["choice_seeds"] = CHOICE_SEEDS
+    rows = []
     for name in (*FORESIGHT_ORDER, "sac", "greedy-lyapunov"):
         if name in configs:
+            c = configs[name]
             floor = lqr4_regret if name == "AR-adv-track" else lqr_regret
-            add(_foresight_row(name, configs[name], labels, floor))
-    add("")
-    return lines
+            regret = c["regret_per_step"]["median"]
+            balanced, held_out = _held_out(c)
+            rows.append({"label": labels[name], "c": c, "regret": regret,
+                         "ratio": regret / floor if regret is not None and floor else None,
+                         "held_out": f"{balanced} of {held_out}"})
+    out["rows"] = rows
+    out["notes"] = notes
+    return out
+
+
+def _verdict(configs: dict[str, Any], labels: dict[str, str], main: list[str], full: int,
+             budget: int) -> str:
+    """Whether any uwl configuration with the thesis's rules and reward balanced."""
+    if not main:
+        return ""
+    seeds = sorted({int(s) for c in configs.values() for s in c["seeds"]})
+    met = [n for n in main if configs[n]["balanced"]]
+    total_runs = sum(len(configs[n]["seeds"]) for n in main)
+    total_bal = sum(configs[n]["balanced"] for n in main)
+    if met:
+        return (f"{total_bal} of {total_runs} uwl runs balanced {full:,} steps within "
+                f"{budget:,} environment steps (configurations that did: "
+                f"{', '.join(labels[n] for n in met)}).")
+    longest = max((configs[n]["longest"]["max"] or 0) for n in main)
+    return (f"**With the thesis's rules and reward, the target is not met.** No such uwl "
+            f"configuration balanced the pole for {full:,} "
+            f"steps within {budget:,} environment steps: {total_bal} of {total_runs} runs "
+            f"(seeds {seeds[0]}-{seeds[-1]}, {len(main)} configurations) did; the longest "
+            f"episode any of them managed was {longest:,.0f} steps."
+            + _sac_bound(configs.get("sac"), budget))
+
+
+def _mean_episode(config: dict[str, Any]) -> float:
+    runs = config["runs"].values()
+    return float(np.median([r["steps"] / max(r["episodes"], 1) for r in runs]))
+
+
+def _scale(configs: dict[str, Any], labels: dict[str, str], main: list[str]) -> str:
+    """The mean episode of each configuration against doing nothing."""
+    zero = configs.get("zero")
+    if not (zero and main):
+        return ""
+    parts = ", ".join(f"{labels[n]} {_mean_episode(configs[n]):.0f}" for n in main)
+
+    def against_nothing(names: list[str]) -> str:
+        ratio = (float(np.median([_mean_episode(configs[n]) for n in names]))
+                 / _mean_episode(zero))
+        if ratio > 1.1:
+            return f"longer than doing nothing ({ratio:.2f} times)"
+        if ratio < 0.9:
+            return f"shorter than doing nothing ({ratio:.2f} times)"
+        return f"about as long as doing nothing ({ratio:.2f} times)"
+
+    with_h = [n for n in main if "no-8-7" not in n]
+    without = [n for n in main if "no-8-7" in n]
+    verdicts = ([f"with rule 8-7 the learner holds the pole up {against_nothing(with_h)}"]
+                if with_h else [])
+    verdicts += ([f"with rule 8-6 alone, {against_nothing(without)}"] if without else [])
+    return (f"For scale, the mean episode in steps (median over seeds): no force at all "
+            f"{_mean_episode(zero):.0f}; {parts}. So " + "; ".join(verdicts) + ".")
+
+
+def _greedy(greedy: dict[str, Any] | None, full: int) -> str:
+    """What the one-step greedy controller, which the rules' targets approach, did."""
+    from lab.reproduce.ch8_pole import GREEDY_EPISODES
+
+    if not greedy:
+        return ""
+    verdict = (f"and never {full:,}" if not greedy["balanced"] else
+               f"and {full:,} on {greedy['balanced']} of {len(greedy['seeds'])} seeds")
+    return (f"Why, measured: rules 8-6 and 8-7 keep, per memory cell, the move with the best "
+            f"one-step reward change ΔR seen there, so as the memory fills their targets "
+            f"approach the controller that picks, each step, the force whose next state has "
+            f"the best reward (8-10). That controller, given the exact model and up to "
+            f"{GREEDY_EPISODES} episodes per seed, balanced for a median of "
+            f"{grouped(greedy['longest']['median'])} steps in its longest episode "
+            f"(range {grouped(greedy['longest']['min'])}-{grouped(greedy['longest']['max'])} "
+            f"over seeds) {verdict}.")
+
+
+def _analysis(an: dict[str, Any] | None) -> str:
+    """Why the greedy controller falls: its linearisation at the upright."""
+    if not an:
+        return ""
+    kg, kl = an["greedy_gain"], an["lqr_gain"]
+    return (f"The reason is in the linearisation at the upright. One step of force "
+            f"changes θ̇ and ẋ but not θ, and the greedy force minimises the next "
+            f"state's weighted distance (8-10): F = -K x with K = "
+            f"[{kg[0]:.1f}, {kg[1]:.1f}, {kg[2]:.1f}] on [θ, θ̇, ẋ], against LQR's "
+            f"[{kl[0]:.1f}, {kl[1]:.1f}, {kl[2]:.1f}]. Its closed loop has a spectral "
+            f"radius of {an['greedy_radius']:.4f} per step (above 1: it falls; the "
+            f"open loop's is {an['open_loop_radius']:.4f}, LQR's "
+            f"{an['lqr_radius']:.4f}). Balancing needs foresight that a one-step reward "
+            f"change does not carry. No change inside the threads (momentum, a "
+            f"second-order step, as 8.3.1 suggests) can repair this: they change how "
+            f"fast the network fits its targets, not what the targets are.")
+
+
+def _sac_text(summary: dict[str, Any], sac: dict[str, Any]) -> str:
+    med = sac["steps_to_balance"]["median"]
+    return (f"SAC (stable-baselines3 {summary.get('sb3_version', '')} defaults, rewarded by "
+            f"the level r(x) of (8-10) each step, its best form here) ran on "
+            f"{plural(len(sac['seeds']), 'seed')} with a budget of {summary['sac_budget']:,} "
+            "steps; "
+            + (f"it balanced on {sac['balanced']}, after a median {med:,.0f} environment "
+               f"steps. " if med is not None else "it did not balance within the budget. ")
+            + f"Its compute per step: {grouped(sac.get('s_per_step_median'), 4)} s, against "
+            + f"uwl A-R's {grouped(_per_step(summary['configs'].get('AR')), 4)} s, on the "
+            "same shared CPU.")
+
+
+def _sac_ratios(configs: dict[str, Any], labels: dict[str, str], sac: dict[str, Any],
+                budget: int) -> list[tuple[str, str, str]] | None:
+    """Per uwl configuration, SAC's steps to balance over its and its falls over SAC's;
+    ``None`` where SAC never balanced."""
+    med = sac["steps_to_balance"]["median"]
+    if med is None:
+        return None
+    sac_falls = sac["falls_before"]["median"]
+    rows = []
+    for name in UWL_ORDER:
+        if name not in configs or name == "AR-track":
+            continue
+        c = configs[name]
+        falls = c["falls_before"]["median"]
+        fr = falls / sac_falls if falls is not None and sac_falls else None
+        if c["balanced"] == len(c["seeds"]):
+            sr = f"{med / c['steps_to_balance']['median']:.2f}"
+            fcell = grouped(fr, 2)
+        elif c["balanced"] == 0:
+            sr = f"< {med / budget:.2f}"
+            fcell = f"> {fr:.1f}" if fr is not None else NONE
+        else:
+            sr = (f"{c['balanced']}/{len(c['seeds'])} balanced; "
+                  f"{med / c['steps_to_balance']['median']:.2f} on those")
+            fcell = grouped(fr, 2)
+        rows.append((labels[name], sr, fcell))
+    return rows
+
+
+def _rules(configs: dict[str, Any]) -> list[dict[str, Any]]:
+    """The rows of 8.3.2's table: rule 8-6 alone against 8-6 with 8-7."""
+    rows = []
+    for name in ("A", "A-no-8-7", "AR", "AR-no-8-7"):
+        if name not in configs:
+            continue
+        runs = list(configs[name]["runs"].values())
+        rows.append({
+            "system": "A-R" if name.startswith("AR") else "A",
+            "rules": "8-6" if "no-8-7" in name else "8-6 + 8-7", "runs": len(runs),
+            "c": configs[name],
+            "mean_episode": float(np.median([r["steps"] / max(r["episodes"], 1)
+                                             for r in runs])),
+            "patterns": float(np.median([float(r.get("patterns", 0)) for r in runs])),
+            "by_8_6": float(np.median([float(r.get("updates", {}).get("8-6", 0))
+                                       for r in runs])),
+            "by_8_7": float(np.median([float(r.get("updates", {}).get("8-7", 0))
+                                       for r in runs]))})
+    return rows
+
+
+def _rule_8_6(configs: dict[str, Any]) -> str:
+    """What rule 8-6 alone collects, against 8-6 with 8-7."""
+    compared = [n for n in ("A", "A-no-8-7", "AR", "AR-no-8-7") if n in configs]
+    pairs = [(n, n + "-no-8-7") for n in ("A", "AR") if n in configs
+             and n + "-no-8-7" in configs]
+    if not pairs:
+        return ""
+
+    def med(name: str, key: str) -> float:
+        runs = configs[name]["runs"].values()
+        if key == "mean":
+            return float(np.median([r["steps"] / max(r["episodes"], 1) for r in runs]))
+        if key == "8-7":
+            return float(np.median([r.get("updates", {}).get("8-7", 0) for r in runs]))
+        return float(np.median([r.get(key, 0) for r in runs]))
+
+    rule_h, rule_alone = pairs[0]
+    return (f"Rule 8-6 alone collects little: a median {med(rule_alone, 'patterns'):.0f} "
+            f"patterns against {med(rule_h, 'patterns'):.0f} with rule 8-7, which writes "
+            f"{med(rule_h, '8-7'):.0f} targets of its own, and its learner's mean episode is "
+            f"{med(rule_alone, 'mean'):.0f} steps against {med(rule_h, 'mean'):.0f}. On this "
+            "plant rule 8-6 alone does not give enough data; with rule 8-7 there is more "
+            "data, but "
+            + ("it still does not balance: the limit is what the targets are (the answer "
+               "above), not how many." if not any(configs[n]["balanced"] for n in compared)
+               else "see the table for how far it gets."))
 
 
 def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
-    """The report's Markdown for a summary; ``figures`` maps a figure to its relative path."""
-    from lab.reproduce.ch8_pole import GREEDY_EPISODES, LQR_R, MOMENTUM
+    """The report's Markdown for a summary, from ``templates/pole-balancing.md.j2``;
+    ``figures`` maps a figure to its relative path."""
+    from lab.reproduce.ch8_pole import LQR_R, MOMENTUM
     from plants.cart_pole import (
         CART_MASS,
         FORCE_LIMIT,
@@ -428,276 +569,31 @@ def render(summary: dict[str, Any], figures: dict[str, str]) -> str:
     lqr_regret = lqr["regret_per_step"]["median"] if lqr else None
     lqr4 = configs.get("lqr-4")
     lqr4_regret = lqr4["regret_per_step"]["median"] if lqr4 else None
-    seeds = sorted({int(s) for c in configs.values() for s in c["seeds"]})
-    lines: list[str] = []
-    add = lines.append
-    add("# Pole balancing (Chapter 8.2.2.2)")
-    add("")
-    add("<!-- Generated by `uwl reproduce ch8-pole` (lab/docgen/pole.py); "
-        "do not edit by hand. -->")
-    add("")
-    if summary.get("quick"):
-        add("**A quick run: tiny budgets that check the protocol runs; its numbers mean "
-            "nothing.**")
-        add("")
-    add("The thesis proposes its framework for balancing a pole on a cart but never ran it. "
-        "This page runs it: the cart-pole with a continuous force, state "
-        "`x = [θ, θ̇, ẋ]`, inverse model (8-9) and reward (8-10), learnt online from the "
-        "first step with no pre-training, against LQR (the model-based limit) and SAC; "
-        "then with a reward with foresight and the data selection of `uwl.selection`.")
-    add("")
-    lines += render_foresight(summary)
-    if "curves" in figures:
-        add(f"![Steps balanced per episode]({figures['curves']})")
-        add("")
-    # -- verdict
     main: list[str] = [n for n in ("A", "A-no-8-7", "AR", "AR-no-8-7") if n in configs]
-    met = [n for n in main if configs[n]["balanced"]]
-    total_runs = sum(len(configs[n]["seeds"]) for n in main)
-    total_bal = sum(configs[n]["balanced"] for n in main)
-    add("## The thesis's rules with reward (8-10)")
-    add("")
-    longest = max((configs[n]["longest"]["max"] or 0) for n in main) if main else 0
-    if main and not met:
-        add(f"**With the thesis's rules and reward, the target is not met.** No such uwl "
-            f"configuration balanced the pole for {full:,} "
-            f"steps within {budget:,} environment steps: {total_bal} of {total_runs} runs "
-            f"(seeds {seeds[0]}-{seeds[-1]}, {len(main)} configurations) did; the longest "
-            f"episode any of them managed was {longest:,.0f} steps."
-            + _sac_bound(configs.get("sac"), budget))
-    elif main:
-        add(f"{total_bal} of {total_runs} uwl runs balanced {full:,} steps within "
-            f"{budget:,} environment steps (configurations that did: "
-            f"{', '.join(labels[n] for n in met)}).")
-    add("")
-    zero = configs.get("zero")
-    if zero and main:
-        def mean_episode(name: str) -> float:
-            runs = configs[name]["runs"].values()
-            return float(np.median([r["steps"] / max(r["episodes"], 1) for r in runs]))
-
-        parts = ", ".join(f"{labels[n]} {mean_episode(n):.0f}" for n in main)
-        def against_nothing(names: list[str]) -> str:
-            ratio = float(np.median([mean_episode(n) for n in names])) / mean_episode("zero")
-            if ratio > 1.1:
-                return f"longer than doing nothing ({ratio:.2f} times)"
-            if ratio < 0.9:
-                return f"shorter than doing nothing ({ratio:.2f} times)"
-            return f"about as long as doing nothing ({ratio:.2f} times)"
-
-        with_h = [n for n in main if "no-8-7" not in n]
-        without = [n for n in main if "no-8-7" in n]
-        verdicts = ([f"with rule 8-7 the learner holds the pole up {against_nothing(with_h)}"]
-                    if with_h else [])
-        verdicts += ([f"with rule 8-6 alone, {against_nothing(without)}"] if without else [])
-        add(f"For scale, the mean episode in steps (median over seeds): no force at all "
-            f"{mean_episode('zero'):.0f}; {parts}. So " + "; ".join(verdicts) + ".")
-        add("")
-    greedy = configs.get("greedy")
-    if greedy:
-        verdict = (f"and never {full:,}" if not greedy["balanced"] else
-                   f"and {full:,} on {greedy['balanced']} of {len(greedy['seeds'])} seeds")
-        add(f"Why, measured: rules 8-6 and 8-7 keep, per memory cell, the move with the best "
-            f"one-step reward change ΔR seen there, so as the memory fills their targets "
-            f"approach the controller that picks, each step, the force whose next state has "
-            f"the best reward (8-10). That controller, given the exact model and up to "
-            f"{GREEDY_EPISODES} episodes per seed, balanced for a median of "
-            f"{grouped(greedy['longest']['median'])} steps in its longest episode "
-            f"(range {grouped(greedy['longest']['min'])}-{grouped(greedy['longest']['max'])} over "
-            f"seeds) {verdict}.")
-        add("")
-        an = summary.get("analysis")
-        if an:
-            kg, kl = an["greedy_gain"], an["lqr_gain"]
-            add(f"The reason is in the linearisation at the upright. One step of force "
-                f"changes θ̇ and ẋ but not θ, and the greedy force minimises the next "
-                f"state's weighted distance (8-10): F = -K x with K = "
-                f"[{kg[0]:.1f}, {kg[1]:.1f}, {kg[2]:.1f}] on [θ, θ̇, ẋ], against LQR's "
-                f"[{kl[0]:.1f}, {kl[1]:.1f}, {kl[2]:.1f}]. Its closed loop has a spectral "
-                f"radius of {an['greedy_radius']:.4f} per step (above 1: it falls; the "
-                f"open loop's is {an['open_loop_radius']:.4f}, LQR's "
-                f"{an['lqr_radius']:.4f}). Balancing needs foresight that a one-step reward "
-                f"change does not carry. No change inside the threads (momentum, a "
-                f"second-order step, as 8.3.1 suggests) can repair this: they change how "
-                f"fast the network fits its targets, not what the targets are.")
-        add("")
-    if "references" in figures:
-        add(f"![LQR against the one-step greedy controller]({figures['references']})")
-        add("")
-    # -- the table
-    add(f"## Falls and environment steps until the first {full:,}-step episode")
-    add("")
-    add(f"Median [min, max] over seeds. A uwl run may take {budget:,} environment steps and "
-        f"stops early once no full episode can end within them. Falls count the episodes "
-        f"before the first full one, or all of a run's episodes where it had none; steps "
-        f"to balance count only the runs that balanced (— where none did). Regret is "
-        f"Σ (1 - r(x)) per environment step under (8-10), and the last column divides it "
-        f"by LQR's on the same plant. A run that falls restarts near upright, where the "
-        f"reward is high, so its regret per step understates what falling costs: read it "
-        f"beside the falls.")
-    add("")
-    add("| controller | seeds | balanced | falls before the first full episode (or in all) | "
-        "env steps to it | longest episode | regret per step | regret / LQR's |")
-    add("|---|---|---|---|---|---|---|---|")
+    rows = []
     for name in (*UWL_ORDER, "sac", "greedy", "zero", "lqr-3", "lqr-4"):
         if name in configs:
             floor = lqr4_regret if name in ("AR-track", "lqr-4") else lqr_regret
-            add(_row(name, configs[name], labels, floor))
-    add("")
+            regret = configs[name]["regret_per_step"]["median"]
+            rows.append({"label": labels[name], "c": configs[name], "regret": regret,
+                         "ratio": regret / floor if regret is not None and floor else None})
     sac = configs.get("sac")
-    if sac:
-        med = sac["steps_to_balance"]["median"]
-        add(f"SAC (stable-baselines3 {summary.get('sb3_version', '')} defaults, rewarded by "
-            f"the level r(x) of (8-10) each step, its best form here) ran on "
-            f"{plural(len(sac['seeds']), 'seed')} with a budget of {summary['sac_budget']:,} "
-            "steps; "
-            + (f"it balanced on {sac['balanced']}, after a median {med:,.0f} environment "
-               f"steps. " if med is not None else "it did not balance within the budget. ")
-            + f"Its compute per step: {grouped(sac.get('s_per_step_median'), 4)} s, against "
-            + f"uwl A-R's {grouped(_per_step(configs.get('AR')), 4)} s, on the same shared CPU.")
-        add("")
-        sac_falls = sac["falls_before"]["median"]
-        if med is not None:
-            add("uwl against SAC, as ratios of medians (the target asks for SAC's steps "
-                "over uwl's to be at least 5). Where uwl never balanced, its steps to "
-                f"balance exceed the {budget:,}-step budget and its falls before balancing "
-                "are at least those it had, so the ratios are bounds:")
-            add("")
-            add("| uwl | steps to balance, SAC / uwl | falls before balancing, uwl / SAC |")
-            add("|---|---|---|")
-            for name in (*UWL_ORDER,):
-                if name not in configs or name == "AR-track":
-                    continue
-                c = configs[name]
-                falls = c["falls_before"]["median"]
-                fr = falls / sac_falls if falls is not None and sac_falls else None
-                if c["balanced"] == len(c["seeds"]):
-                    steps = c["steps_to_balance"]["median"]
-                    sr = f"{med / steps:.2f}"
-                    fcell = grouped(fr, 2)
-                elif c["balanced"] == 0:
-                    sr = f"< {med / budget:.2f}"
-                    fcell = f"> {fr:.1f}" if fr is not None else NONE
-                else:
-                    sr = (f"{c['balanced']}/{len(c['seeds'])} balanced; "
-                          f"{med / c['steps_to_balance']['median']:.2f} on those")
-                    fcell = grouped(fr, 2)
-                add(f"| {labels[name]} | {sr} | {fcell} |")
-        else:
-            add("Ratios of steps to balance, SAC over uwl: undefined, since SAC did not "
-                "balance within its budget. Falls, side by side, are in the table.")
-        add("")
-    # -- 8.3.2
-    add("## The open question of 8.3.2: rule 8-6 alone against 8-6 with 8-7")
-    add("")
-    add("The thesis asks whether rule 8-6, which needs no inverse model, gives enough data "
-        "on its own. Measured on the cart-pole, same seeds and starts:")
-    add("")
-    add("| system | rules | runs | longest episode | mean episode | patterns in memory | "
-        "targets written by 8-6 | by 8-7 |")
-    add("|---|---|---|---|---|---|---|---|")
-    for name in ("A", "A-no-8-7", "AR", "AR-no-8-7"):
-        if name not in configs:
-            continue
-        c = configs[name]
-        runs = list(c["runs"].values())
-        mean_ep = [r["steps"] / max(r["episodes"], 1) for r in runs]
-        pats = [float(r.get("patterns", 0)) for r in runs]
-        u86 = [float(r.get("updates", {}).get("8-6", 0)) for r in runs]
-        u87 = [float(r.get("updates", {}).get("8-7", 0)) for r in runs]
-        add(f"| {'A-R' if name.startswith('AR') else 'A'} | "
-            f"{'8-6' if 'no-8-7' in name else '8-6 + 8-7'} | {len(runs)} | "
-            f"{_range(c['longest'])} | {grouped(float(np.median(mean_ep)), 1)} | "
-            f"{grouped(float(np.median(pats)))} | {grouped(float(np.median(u86)))} | "
-            f"{grouped(float(np.median(u87)))} |")
-    add("")
-    compared = [n for n in ("A", "A-no-8-7", "AR", "AR-no-8-7") if n in configs]
-    add("Medians over seeds.")
-    pairs = [(n, n + "-no-8-7") for n in ("A", "AR") if n in configs
-             and n + "-no-8-7" in configs]
-    if pairs:
-        def med(name: str, key: str) -> float:
-            runs = configs[name]["runs"].values()
-            if key == "mean":
-                return float(np.median([r["steps"] / max(r["episodes"], 1) for r in runs]))
-            if key == "8-7":
-                return float(np.median([r.get("updates", {}).get("8-7", 0) for r in runs]))
-            return float(np.median([r.get(key, 0) for r in runs]))
-
-        rule_h, rule_alone = pairs[0]
-        add("")
-        add(f"Rule 8-6 alone collects little: a median {med(rule_alone, 'patterns'):.0f} "
-            f"patterns against {med(rule_h, 'patterns'):.0f} with rule 8-7, which writes "
-            f"{med(rule_h, '8-7'):.0f} targets of its own, and its learner's mean episode is "
-            f"{med(rule_alone, 'mean'):.0f} steps against {med(rule_h, 'mean'):.0f}. On this plant "
-            "rule 8-6 alone does not give enough data; with rule 8-7 there is more data, but "
-            + ("it still does not balance: the limit is what the targets are (the answer "
-               "above), not how many." if not any(configs[n]["balanced"] for n in compared)
-               else "see the table for how far it gets."))
-    add("")
-    # -- choices
-    add("## What was run, and the choices where the thesis and the issue are silent")
-    add("")
-    add(f"- **Plant** (`plants.cart_pole.CartPole`): the frictionless cart-pole of Barto, "
-        f"Sutton and Anderson (1983), in Florian's (2007) corrected derivation (the same "
-        f"equations without friction), with gymnasium's parameters: cart {CART_MASS} kg, "
-        f"pole {POLE_MASS} kg, half-length {HALF_LENGTH} m, dt {TIME_STEP} s, explicit "
-        f"Euler steps. Inverse model (8-9) inverts the step exactly.")
-    add(f"- **Force limit**: ±{FORCE_LIMIT:g} N, gymnasium's `force_mag`, now a bound on a "
-        f"continuous force.")
-    add("- **State box** (what the learner scales its inputs by and quantises its memory "
-        "over): |θ| ≤ 15°, |θ̇| ≤ 3 rad/s, |ẋ| ≤ 3 m/s, and |x_c| ≤ 2.4 m in the 4-state "
-        "variant. A velocity at its box's edge ends the episode like a fall (the state has "
-        f"left the region the controller covers). Memory: {MEMORY_RESOLUTION} cells "
-        "(1° by 0.2 rad/s by 0.2 m/s), 15 more along the track.")
-    add("- **Falls**: |θ| > 12°, or the track's end (|x_c| ≥ 2.4 m) in the 4-state variant.")
-    add("- **Starts**: every state from U(-0.05, 0.05), gymnasium's; the same sequence of "
-        "starts for every controller of one seed.")
-    add("- **Reward (8-10)** unquantised, clipped at 0: every step gives graded ΔR. In the "
-        f"4-state variant x_c² enters with weight {POSITION_WEIGHT} (normaliser 13.75); "
-        "the thesis gives no reward for the cart's position.")
-    add(f"- **LQR**: `control.lqr` on the model linearised at the upright, Q = diag(12, "
-        f"0.25, 1.25) (the quadratic form of 8-10; 0.25 on x_c for the track), "
-        f"R = {LQR_R} N⁻², clipped to the force limit; one episode from each seed's first "
-        f"start.")
-    def count(name: str) -> int:
-        return len(configs[name]["seeds"]) if name in configs else 0
-
-    add("- **uwl**: the library's default configuration (`LearnerConfig()`: normalised "
-        "steps, probes, and the probing and memory rules that came with hindsight, "
-        "`docs/choices.md`; hindsight itself is off on a plant whose state a step cannot "
-        "move anywhere) for System A and A-R, with rule 8-7 through (8-9) and with "
-        f"rule 8-6 alone, on {plural(count('AR'), 'seed')}; the thesis's faithful method on "
-        f"{plural(count('AR-faithful'), 'seed')}; A-R with momentum {MOMENTUM} inside both threads "
-        f"on {plural(count('AR-momentum'), 'seed')}; the 4-state variant with A-R on "
-        f"{plural(count('AR-track'), 'seed')} (the "
-        "extra variants on fewer seeds for compute). The weights carry over from episode "
-        "to episode; nothing is reset or pre-trained.")
-    add(f"- **SAC**: stable-baselines3 defaults on `uwl/CartPoleForce-v0`, same starts, "
-        f"falls and episode length, on {plural(count('sac'), 'seed')} (for compute: it costs "
-        f"several times uwl's per step, measured above), stopped at its first full "
-        f"episode; the step budget was {summary['sac_budget']:,}.")
-    add("- **With foresight**: the teacher's ΔR is of the Lyapunov reward; the regret, as for "
-        "every row, is under (8-10). The advantage rule and dither are "
-        "`LearnerConfig` fields, off by default, so every other row and every social plant "
-        "runs as before; the memory, networks and threads are the default ones.")
-    add(_read_back(summary))
-    add("- **Tried**: uwl's default (normalised per-pattern steps, probes) against the "
-        "thesis's plain backpropagation steps; rule 8-7 on and off; System A and A-R; "
-        f"heavy-ball momentum (μ = {MOMENTUM}, untuned) inside both threads, as 8.3.1 "
-        "suggests (`LearnerConfig(momentum=...)`, off by default); the one-step greedy "
-        "controller with the exact model, which the rules' targets approach, and its "
-        "linearisation.")
-    add("")
-    add("Regenerate with `uwl reproduce ch8-pole --seeds 10 --out runs/ch8-pole` (first "
-        "`python -m lab.reproduce.ch8_pole --reuse docs/pole-balancing.json "
-        "--reuse-parts NAME ... --only lqr --seeds 10 --out runs/ch8-pole` to read some "
-        "rows' records back instead of rerunning them, `--reuse-sac` for SAC's), then "
-        "`python -m lab.docgen.pole --out runs/ch8-pole --seeds 10 "
-        "--doc docs/pole-balancing.md --figures docs/figures/pole "
-        "--json docs/pole-balancing.json`.")
-    add("")
-    return "\n".join(lines)
+    constants = {"CART_MASS": CART_MASS, "POLE_MASS": POLE_MASS, "HALF_LENGTH": HALF_LENGTH,
+                 "TIME_STEP": TIME_STEP, "FORCE_LIMIT": FORCE_LIMIT,
+                 "MEMORY_RESOLUTION": MEMORY_RESOLUTION, "POSITION_WEIGHT": POSITION_WEIGHT,
+                 "LQR_R": LQR_R, "MOMENTUM": MOMENTUM}
+    count = {n: len(configs[n]["seeds"]) if n in configs else 0
+             for n in ("AR", "AR-faithful", "AR-momentum", "AR-track", "sac")}
+    return pages.render(
+        "pole-balancing.md.j2", s=summary, figures=figures, full=full, budget=budget,
+        fs=render_foresight(summary),
+        verdict=_verdict(configs, labels, main, full, budget),
+        scale=_scale(configs, labels, main), greedy=_greedy(configs.get("greedy"), full),
+        analysis=_analysis(summary.get("analysis")), rows=rows,
+        sac=_sac_text(summary, sac) if sac else "",
+        sac_ratios=_sac_ratios(configs, labels, sac, budget) if sac else None,
+        rules=_rules(configs), rule_8_6=_rule_8_6(configs), c=constants, count=count,
+        read_back=_read_back(summary))
 
 
 def compact(summary: dict[str, Any], bins: int = 40) -> dict[str, Any]:
