@@ -84,6 +84,17 @@ def plural(n: int, noun: str) -> str:
     return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
+def meets(value: float | None, bound: float, at_least: bool) -> bool:
+    """Whether ``value`` is at least (or at most) ``bound``; a missing value (never got
+    there) meets no bound."""
+    return value is not None and (value >= bound if at_least else value <= bound)
+
+
+def verdict(met: bool) -> str:
+    """A target's verdict: ``"met"`` or ``"missed"``."""
+    return "met" if met else "missed"
+
+
 NUMBERS: dict[str, Callable[..., str]] = {"fixed": fixed, "grouped": grouped,
                                           "trimmed": trimmed, "auto": auto}
 """The number formats a :func:`spread` can write its values in, by name."""
@@ -144,7 +155,8 @@ def spread(stats: Mapping[str, Any] | Spread | None, shape: str = IQR, digits: i
                         min=num(s.min), max=num(s.max), n=s.n, unit=unit)
 
 
-FILTERS: dict[str, Callable[..., str]] = {
+FILTERS: dict[str, Callable[..., object]] = {
     "fixed": fixed, "grouped": grouped, "general": general, "sig": sig, "trimmed": trimmed,
-    "auto": auto, "percent": percent, "share": share, "plural": plural, "spread": spread}
+    "auto": auto, "percent": percent, "share": share, "plural": plural, "spread": spread,
+    "meets": meets, "verdict": verdict}
 """Every formatter, under the name the templates call it by."""

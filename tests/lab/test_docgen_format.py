@@ -21,12 +21,14 @@ from lab.docgen.format import (
     fixed,
     general,
     grouped,
+    meets,
     percent,
     plural,
     share,
     sig,
     spread,
     trimmed,
+    verdict,
 )
 from lab.docgen.pages import environment
 
@@ -93,6 +95,15 @@ def test_spreads_worked_by_hand() -> None:
                   number="trimmed") == "0.5 [0.25, 0.75]"
     assert spread(STATS, FULL, number="auto") == (
         "**1.23e+03** (IQR 1e+03 to 1.5e+03; range 12 to 2.00e+04; n = 8)")
+
+
+def test_a_target_is_met_or_missed() -> None:
+    assert meets(0.9, 0.9, True) and not meets(0.89, 0.9, True)
+    assert meets(10, 10, False) and not meets(11, 10, False)
+    assert not meets(None, 10, False)  # never got there: no bound is met
+    assert not meets(None, 0.9, True)
+    assert verdict(True) == "met"
+    assert verdict(meets(None, 10, False)) == "missed"
 
 
 def test_a_spread_is_read_once_whatever_holds_it() -> None:
