@@ -3,8 +3,10 @@ environment they are registered in."""
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
+from pathlib import Path
 
 import pytest
 
@@ -121,3 +123,21 @@ def test_the_templates_see_every_formatter_as_a_filter() -> None:
     page = env.from_string("{{ x | fixed(1) }}; {{ s | spread(RANGE, number='grouped') }}; "
                            "{{ none | grouped }}; {{ 3 | plural('seed') }}")
     assert page.render(x=0.25, s=STATS, none=None) == f"0.2; 1,234 [12, 20,000]; {NONE}; 3 seeds"
+
+
+@pytest.mark.parametrize("page", ["pole-balancing", "set-points", "passing"])
+def test_a_committed_page_is_what_its_template_renders_from_its_json(page: str) -> None:
+    """The pages whose JSON keeps everything they show: rendered again from it, each is
+    the committed page, byte for byte (regenerate both together)."""
+    from lab.docgen import passing, pole, set_points
+
+    docs = Path(__file__).resolve().parents[2] / "docs"
+    summary = json.loads((docs / f"{page}.json").read_text())
+    if page == "pole-balancing":
+        got = pole.render(summary, {"curves": "figures/pole/episodes.png",
+                                    "references": "figures/pole/references.png"}) + "\n"
+    elif page == "set-points":
+        got = set_points.render(summary, {"successes": "figures/set-points/successes.png"}) + "\n"
+    else:
+        got = passing.render(summary, "figures/passing")
+    assert got == (docs / f"{page}.md").read_text()
