@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from lab.docgen import pages
+from lab.docgen.format import meets
 from uwl.checkpoint import atomic_write_bytes
 
 FIGURES = ("passing-paths.png", "passing-learning.png", "passing-people.png")
@@ -109,7 +110,7 @@ def verdicts(summary: dict[str, Any]) -> list[dict[str, Any]]:
             out.append({"target": t, "measured": v, "bound": bound, "met": False,
                         "miss": None})
             continue
-        met = v >= bound if t.at_least else v <= bound
+        met = meets(v, bound, t.at_least)
         out.append({"target": t, "measured": v, "bound": bound, "met": met,
                     "miss": 0.0 if met else abs(v - bound)})
     return out

@@ -409,7 +409,7 @@ def write_page(runs: Path, docs: Path, other: Path | None = None,
     text = pages.render(
         "reproduction.md.j2", present=present, alt=alt, shown_alt=shown_alt,
         quick=any(s.get("quick") for s in present.values()),
-        variants=sorted({s.get("variant", "?") for s in present.values()}),
+        variants=sorted({s.get("variant", NONE) for s in present.values()}),
         counts=sorted({len(s["seeds"]) for s in present.values()}),
         timing=_timing_lines(present, rounds),
         verdicts="\n".join(_table(rows, ["protocol", *header])),
