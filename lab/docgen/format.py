@@ -107,11 +107,17 @@ class Spread:
     them ``None``)."""
 
     median: float | None
+    """The median over seeds; ``None`` where no seed gave a value."""
     q25: float | None = None
+    """The lower quartile."""
     q75: float | None = None
+    """The upper quartile."""
     min: float | None = None
+    """The least value."""
     max: float | None = None
+    """The greatest value."""
     n: int | None = None
+    """How many seeds gave a value."""
 
     @classmethod
     def of(cls, stats: Mapping[str, Any] | Spread | None) -> Spread | None:
