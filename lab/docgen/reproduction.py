@@ -31,6 +31,8 @@ from functools import partial
 from pathlib import Path
 from typing import Any
 
+from lab.docgen import pages
+from lab.docgen.format import FULL, NONE, auto, spread
 from lab.reproduce import ReproduceOptions, reproduce
 from lab.reproduce.common import VARIANTS, Variant
 from uwl.checkpoint import atomic_write_bytes
@@ -102,34 +104,12 @@ def run_all(runs: Path, seeds: int, jobs: int, quick: bool = False,
 
 
 # -- formatting ------------------------------------------------------------------------------
-def _num(v: Any) -> str:
-    if v is None:
-        return "-"
-    if isinstance(v, bool):
-        return "yes" if v else "no"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if not math.isfinite(v):
-            return "-"
-        if v != 0 and (abs(v) < 1e-2 or abs(v) >= 1e4):
-            return f"{v:.2e}"
-        return f"{v:.3g}"
-    if isinstance(v, list):
-        return "[" + ", ".join(_num(x) for x in v) + "]"
-    return str(v)
-
-
 def _spread(s: dict[str, Any] | None) -> str:
-    """``median (IQR q25-q75; range min-max; n)``."""
-    if not s:
-        return "-"
-    if "median" not in s:
-        return ", ".join(f"{k} {_num(v)}" for k, v in s.items())
-    if s.get("n", 0) == 0:
-        return "no value (n = 0)"
-    return (f"**{_num(s['median'])}** (IQR {_num(s['q25'])} to {_num(s['q75'])}; range "
-            f"{_num(s['min'])} to {_num(s['max'])}; n = {s['n']})")
+    """A spread in :data:`~lab.docgen.format.FULL`; a dict of values that is no spread as
+    ``key value, ...``."""
+    if s and "median" not in s:
+        return ", ".join(f"{k} {auto(v)}" for k, v in s.items())
+    return spread(s, FULL, number="auto")
 
 
 def _measured(m: dict[str, Any]) -> str:
@@ -138,7 +118,7 @@ def _measured(m: dict[str, Any]) -> str:
     parts = []
     for k, v in m.items():
         parts.append(f"{k.replace('_', ' ')}: " + (_spread(v) if isinstance(v, dict)
-                                                    else f"**{_num(v)}**"))
+                                                    else f"**{auto(v)}**"))
     return "; ".join(parts)
 
 
@@ -182,12 +162,12 @@ def corridor_contrasts(a: dict[str, Any] | None, ar: dict[str, Any] | None
     return [
         {"claim": "A-R succeeds on more lower walks than A",
          "thesis": "A-R: 18 of 20 lower walks succeed; A: the desired performance is not "
-         "reached", "measured": f"median lower successes A-R {_num(med_ar)} against A "
-         f"{_num(med_a)} (one-sided Mann-Whitney p = {_num(p)})",
+         "reached", "measured": f"median lower successes A-R {auto(med_ar)} against A "
+         f"{auto(med_a)} (one-sided Mann-Whitney p = {auto(p)})",
          "verdict": "reproduced" if clearly else "not reproduced"},
         {"claim": "A-R keeps the upper peak as A does",
          "thesis": "A-R's upper surface is as close to the old one as A's",
-         "measured": "median retention MSE of A-R over A's, per axis: " + _num(ratios),
+         "measured": "median retention MSE of A-R over A's, per axis: " + auto(ratios),
          "verdict": "reproduced" if all(r is not None and r <= 2 for r in ratios)
          else "not reproduced"},
     ]
@@ -202,7 +182,7 @@ def _contrast_rows(contrasts: list[dict[str, Any]], alt: list[dict[str, Any]] | 
         row = [c["claim"], c["thesis"], c["measured"], _verdict(c["verdict"])]
         if alt is not None:
             o = others.get(c["claim"])
-            row += [o["measured"], _verdict(o["verdict"])] if o else ["-", "-"]
+            row += [o["measured"], _verdict(o["verdict"])] if o else [NONE, NONE]
         rows.append(row)
     return rows
 
@@ -243,7 +223,7 @@ def _claims_rows(summary: dict[str, Any], other: dict[str, Any] | None = None
         row = [c["claim"], c["thesis"], _claim_value(c), _verdict(c["verdict"])]
         if other is not None:
             o = others.get(c["claim"])
-            row += [_claim_value(o), _verdict(o["verdict"])] if o else ["-", "-"]
+            row += [_claim_value(o), _verdict(o["verdict"])] if o else [NONE, NONE]
         rows.append(row)
     return rows
 
@@ -338,7 +318,7 @@ def _details(name: str, s: dict[str, Any]) -> list[str]:
         for system, v in m.get("systems", {}).items():
             for k, val in v.items():
                 rows.append([f"{system}: {k.replace('_', ' ')}",
-                             _spread(val) if isinstance(val, dict) else _num(val)])
+                             _spread(val) if isinstance(val, dict) else auto(val)])
         for k, val in m.get("retention_ratios", {}).items():
             rows.append([k.replace("_", " "), _spread(val)])
         u = m.get("upper_success_rate_from_walk_2")
@@ -347,15 +327,15 @@ def _details(name: str, s: dict[str, Any]) -> list[str]:
         for phase, v in m.items():
             for k, val in v.items():
                 if k == "route":
-                    rows.append([f"{phase}: route", f"goal {_num(val['goal_mm'])} mm, "
-                                 f"keep-out radius {_num(val['keep_out_mm'])} mm"])
+                    rows.append([f"{phase}: route", f"goal {auto(val['goal_mm'])} mm, "
+                                 f"keep-out radius {auto(val['keep_out_mm'])} mm"])
                     continue
                 rows.append([f"{phase}: {k.replace('_', ' ')}",
-                             _spread(val) if isinstance(val, dict) else _num(val)])
+                             _spread(val) if isinstance(val, dict) else auto(val)])
     else:
         for k, val in m.items():
             rows.append([k.replace("_", " "), _spread(val) if isinstance(val, dict)
-                         else _num(val)])
+                         else auto(val)])
     return _table(rows, ["measurement", "median over seeds (spread)"])
 
 
@@ -392,110 +372,53 @@ def write_page(runs: Path, docs: Path, other: Path | None = None,
     rounds = json.loads(timing_path.read_text())["rounds"] if timing_path.is_file() else []
     contrasts = corridor_contrasts(summaries["ch6-corridor-a"], summaries["ch6-corridor-ar"])
     shutil.rmtree(docs / "figures" / "reproduction", ignore_errors=True)
-
-    lines = ["# Reproducing the thesis's Chapters 5 and 6", "",
-             "<!-- Generated by `python -m lab.docgen.reproduction` from the protocols' "
-             "summary.json files. Do not edit by hand. -->", "",
-             "Each experiment is a named, seeded protocol, `uwl reproduce NAME --seeds N`, "
-             "run over many seeds; the thesis reports one run of each, read off its figures. "
-             "Per experiment: the thesis's claim, our median and spread over seeds, a "
-             "verdict, and the figures of the seed nearest the median. Every number below "
-             "comes from the runs' `summary.json`.", ""]
-    seeds = sorted({len(s["seeds"]) for s in present.values()})
-    quick = any(s.get("quick") for s in present.values())
-    variants = sorted({s.get("variant", "?") for s in present.values()})
-    counts = ", ".join(f"`{n}` {len(s['seeds'])}" for n, s in present.items())
-    lines += [f"- Seeds per protocol: {counts}"
-              + (" (a `--quick` budget: the numbers mean nothing)" if quick else ""),
-              f"- Method: `{', '.join(variants)}`: "
-              + ("the thesis's method as written (`LearnerConfig.faithful`: plain "
-                 "incremental backpropagation with the rates 5-10 and 6-2, rules 8-6/8-7 or "
-                 "6-3/6-4, no probes; H = 1 and initial weights in ±0.3, the best of the "
-                 "sweeps in `docs/choices.md`)" if variants == ["thesis"] else
-                 "see each section"),
-              "- Regenerate: `python -m lab.docgen.reproduction --run --seeds 20 --jobs 2` "
-              "(or run each `uwl reproduce NAME --seeds 20 --out runs/reproduce/NAME`, "
-              "`ch6-corridor-a` before `ch6-single-walk`, then "
-              "`python -m lab.docgen.reproduction`). uwl's default beside it: the same "
-              "`--run` with `--variant uwl --runs runs/reproduce-uwl`, and on held-out seeds "
-              "with `--variant uwl --first-seed 100 --runs runs/reproduce-uwl-100`; then "
-              "`python -m lab.docgen.reproduction --beside runs/reproduce-uwl --holdout "
-              "runs/reproduce-uwl-100`."]
-    if seeds and seeds[0] < 20 and not quick:
-        lines.append(f"- **Fewer than 20 seeds** for some protocols: this page was generated "
-                     f"from the seeds that had finished (as few as {seeds[0]}); the command "
-                     "above, which reuses them, completes the 20.")
-    lines += _timing_lines(present, rounds)
     shown_alt = any(v is not None for v in alt.values())
     header = ["claim", "the thesis", "thesis's method: median (spread)", "verdict"]
     if shown_alt:
         header += ["uwl's default: median (spread)", "verdict"]
-        alt_counts = ", ".join(f"`{n}` {len(v['seeds'])} seeds" for n, v in alt.items()
-                               if v is not None)
-        lines.append(f"- uwl's default method (`LearnerConfig()`: normalised steps, probes "
-                     f"along the control axes, ties replace, small initial output weights, "
-                     f"and hindsight with the probing and memory rules that came with it: "
-                     f"excursions from a flat area, probe waits shared by blocks of cells, a "
-                     f"hold at the walk's best reward, targets within 0.8 K, the secant "
-                     f"step; `docs/choices.md`) beside it, where it was run: {alt_counts} "
-                     "(a `-` marks a protocol not run with it).")
-    lines += ["", "## Verdicts", ""]
     rows = []
     for n, s in present.items():
         for r in _claims_rows(s, alt.get(n) or ({} if shown_alt else None)):
             rows.append([f"`{n}`", *r])
     contrast_rows = _contrast_rows(contrasts, alt_contrasts if shown_alt else None)
     rows += [["`ch6-corridor-a` vs `-ar`", *r] for r in contrast_rows]
-    lines += _table(rows, ["protocol", *header])
+    sections = []
     for n in ORDER:
         found = summaries[n]
-        lines += ["", f"## {TITLES[n]}", ""]
+        section: dict[str, Any] = {"name": n, "title": TITLES[n], "s": found}
+        sections.append(section)
         if found is None:
-            lines += [f"Not run: no `{n}/summary.json` under the runs folder."]
             continue
         s = found
-        lines += [f"`uwl reproduce {n}`: {len(s['seeds'])} seeds "
-                  f"({s['seeds'][0]}-{s['seeds'][-1]}), method `{s.get('variant')}`, "
-                  f"figures from seed {s.get('representative_seed')} (nearest the median)."
-                  , ""]
-        lines += [f"- {t}" for t in SECTION_NOTES[n]]
-        budget = s.get("budget", {})
+        found_alt = alt.get(n)
         extra = {k: s[k] for k in ("comment_rate", "wrong_clicks", "goal_radius_mm",
                                    "progress_mm", "still_mm", "near_goal_reward",
                                    "lower_seed_offset")
                  if k in s}
-        lines.append("- Budget: " + ", ".join(f"{k} {_num(v)}" for k, v in
-                                               {**budget, **extra}.items()))
-        lines += ["", *_table(_claims_rows(s, alt.get(n) or ({} if shown_alt else None)),
-                              header)]
-        if n == "ch6-corridor-ar" and contrast_rows:
-            lines += ["", "Against `ch6-corridor-a`:", "", *_table(contrast_rows, header)]
-        lines += ["", "<details><summary>All measurements, the thesis's method</summary>", "",
-                  *_details(n, s), "", "</details>", ""]
-        found_alt = alt.get(n)
-        if found_alt is not None:
-            lines += [f"<details><summary>All measurements, uwl's default "
-                      f"({len(found_alt['seeds'])} seeds)</summary>", "",
-                      *_details(n, found_alt), "", "</details>", ""]
-        lines += _figures(runs, docs, n, s)
-        if found_alt is not None and other is not None:
-            shown = _figures(other, docs, n, found_alt, tag="uwl-")
-            if shown:
-                lines += ["", f"uwl's default (seed {found_alt.get('representative_seed')}, "
-                          "nearest its median):", "", *shown]
-    if holdout is not None:
-        lines += _holdout_lines(holdout)
-    lines += ["", "## Choices where the thesis is silent", "", *CHOICES, "",
-              "## What was tried where a claim did not reproduce", "", *TRIED,
-              *_weakness_lost(summaries.get("ch6-single-walk"), alt.get("ch6-single-walk")),
-              ("- uwl's default is shown beside the thesis's method in the tables above."
-               if shown_alt else
-               "- uwl's default was not run on these protocols for this page. To add it: "
-               "`python -m lab.docgen.reproduction --run --variant uwl --seeds 20 --runs "
-               "runs/reproduce-uwl`, then `python -m lab.docgen.reproduction --beside "
-               "runs/reproduce-uwl`."), ""]
+        section.update(
+            budget={**s.get("budget", {}), **extra},
+            claims="\n".join(_table(_claims_rows(s, found_alt or ({} if shown_alt else None)),
+                                    header)),
+            contrasts=("\n".join(_table(contrast_rows, header))
+                       if n == "ch6-corridor-ar" and contrast_rows else ""),
+            details="\n".join(_details(n, s)), alt=found_alt,
+            alt_details="\n".join(_details(n, found_alt)) if found_alt is not None else "",
+            figures=_figures(runs, docs, n, s),
+            alt_figures=(_figures(other, docs, n, found_alt, tag="uwl-")
+                         if found_alt is not None and other is not None else []))
+    text = pages.render(
+        "reproduction.md.j2", present=present, alt=alt, shown_alt=shown_alt,
+        quick=any(s.get("quick") for s in present.values()),
+        variants=sorted({s.get("variant", NONE) for s in present.values()}),
+        counts=sorted({len(s["seeds"]) for s in present.values()}),
+        timing=_timing_lines(present, rounds),
+        verdicts="\n".join(_table(rows, ["protocol", *header])),
+        sections=sections, NOTES=SECTION_NOTES,
+        holdout=_holdout_lines(holdout) if holdout is not None else [],
+        weakness_lost=_weakness_lost(summaries.get("ch6-single-walk"),
+                                     alt.get("ch6-single-walk")))
     page = docs / "reproduction.md"
-    atomic_write_bytes(page, ("\n".join(lines) + "\n").encode())
+    atomic_write_bytes(page, text.encode())
     compact = {n: {k: s[k] for k in ("seeds", "quick", "variant", "metrics", "claims",
                                       "representative_seed", "timing") if k in s}
                for n, s in present.items()}
@@ -506,36 +429,6 @@ def write_page(runs: Path, docs: Path, other: Path | None = None,
                        (json.dumps(compact, indent=1) + "\n").encode())
     return page
 
-
-CHOICES = [
-    "- **Method.** The thesis's method as written (`LearnerConfig.faithful`). Its open values "
-    "(H of 5-10, the initial weights) are the best of the sweeps in `docs/choices.md`; none "
-    "was chosen on these protocols. uwl's default learner runs the same protocols with "
-    "`uwl reproduce NAME --variant uwl` or `report_doc --run --variant uwl`.",
-    "- **Success** of a walk: the top reward step held for the last 20 of its steps.",
-    "- **Oscillation at the peak**: half the peak-to-peak swing of the output over the last "
-    "20 steps of a successful walk, the largest axis, over K (5 mm is 1% of K = 500 mm).",
-    "- **Integrated output surface**: the output field on a 60 x 60 grid of cell centres, "
-    "integrated as a gradient by sparse least squares with the trapezoidal rule (as "
-    "`intgrad2`), normalised to [0, 1], and correlated (Pearson) with the reward over the "
-    "points where the reward is above 0, within the half that was walked when stated.",
-    "- **Retention MSE**: per output network, the mean over a 60 x 30 grid on the upper half "
-    "of the squared difference of the two outputs over K.",
-    "- **Corridor starts**: random within the half, none restricted to the slope (6.1.2); "
-    "the lower half's starts drawn from seed + 10000.",
-    "- **Single walk**: A, R and A-R start from the checkpoint of the A learner after its "
-    "40 upper walks, with only the system changed; R and A-R keep its memory and weights.",
-    "- **Clicks**: the person is simulated (the thesis had three people): the click judges "
-    "the move against the wanted route (straight, or around a 900 mm disc about the "
-    "person); 10% of clicks are wrong (the thesis gives no figure); a robot standing "
-    "(under 25 mm moved) away from the goal gets no click, the comment waiting for its next "
-    "move; the person stops "
-    "teaching after a walk that reached and held the goal within 400 steps; walks end "
-    "once the goal is held for 20 steps or after 2000 steps; at most 5 taught walks per "
-    "phase (the thesis: fully learnt after about 5); 3 silent check walks of 400 steps.",
-    "- **Figures**: drawn from the seed whose headline figure lies nearest the median "
-    "(the lowest such seed).",
-]
 
 def _weakness_lost(thesis: dict[str, Any] | None, default: dict[str, Any] | None
                    ) -> list[str]:
@@ -557,35 +450,6 @@ def _weakness_lost(thesis: dict[str, Any] | None, default: dict[str, Any] | None
             "only by taking hindsight out of System A alone, a data-selection rule every "
             "system shares as 8-6 and 8-7 are, which would make the method worse to keep a "
             "claim of its weakness. So the verdict stands."]
-
-
-TRIED = [
-    "- For the thesis's method, the sweeps of H and the initial weights in "
-    "`docs/choices.md` (`sweep1`, `sweep4`, `sweep5`, `sweep7`): the values used here are "
-    "their best on the one-peak protocol; larger rates saturate the networks, smaller ones "
-    "learn too slowly within 40 walks.",
-    "- uwl's additions (`docs/choices.md`) run beside the faithful method on the same "
-    "protocols with `--variant uwl`. Normalised steps, H and the probe size were tuned on "
-    "the one-peak preference with System A-R; the probes' form (along the axes, a wait per "
-    "memory cell, ties replace) and the corridor's wall were chosen on seeds 0-5 of the "
-    "corridor with A-R, after the previous default failed there (upper walks median 0.6, "
-    "lower successes median 0); the small initial output weights on the one-peak seeds "
-    "(among 0-19 and 100-119) whose field pointed into a wall from walk 1. The held-out "
-    "section shows them on seeds 100-119 all the same, which therefore are not wholly "
-    "untouched for `ch5-one-peak`. Hindsight and the rules that came with it were chosen "
-    "on one peak (seeds 0-19), the corridor (seeds 0-39) and random preferences, and "
-    "checked on these protocols on seeds 0-19 and 100-119 before they became the default; "
-    "they cost one claim the default without them kept (*A fails to stop at the lower "
-    "peak*: System A, no longer slow in the new region, stops too) and gain two (*A-R "
-    "stops at the lower peak*; *A-R keeps the upper peak as A does*), `docs/choices.md`.",
-    "- The simulated clicking person was changed before these runs from one who penalised "
-    "a robot standing still (7.8 penalising and 0.9 rewarding clicks per 100 steps against "
-    "the thesis's 6.0 and 2.4; the robot then learnt to stand still, as rule 6-4 makes the "
-    "undo of no move the target) to one who comments on movement, as the thesis's users "
-    "did: uwl's learner then reached the target on 20 of 20 seeds instead of 4 of 6.",
-    "- Nothing in a protocol was changed to make a claim pass: the budgets, success test "
-    "and thresholds are those stated above, fixed before the runs.",
-]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
