@@ -81,16 +81,30 @@ def forward(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray, us: 
 
 
 @njit(cache=True)
+def _hidden_all(w1: FloatArray, c1: FloatArray, u: FloatArray, inv: float,
+                hidden: FloatArray) -> None:
+    # every axis network's hidden layer for one state, into ``hidden`` (m, H): the axes
+    # are independent networks, so their tanh calls need not wait on one another
+    m, H, n = w1.shape[0], w1.shape[1], w1.shape[2]
+    for j in range(m):
+        for h in range(H):
+            a = c1[j, h]
+            for i in range(n):
+                a += w1[j, h, i] * u[i]
+            hidden[j, h] = math.tanh(a * inv)
+
+
+@njit(cache=True)
 def weighted_error(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray,
                    us: FloatArray, ts: FloatArray, ws: FloatArray, inv: float) -> FloatArray:
     """``sum_i ws_i / 2 (ts_i - out_i)^2`` per axis (5-8, 6-1): shape (m,)."""
     m, H = w1.shape[0], w1.shape[1]
     err = np.zeros(m)
-    hidden = np.empty(H)
+    hidden = np.empty((m, H))
     for k in range(us.shape[0]):
+        _hidden_all(w1, c1, us[k], inv, hidden)
         for j in range(m):
-            _hidden(w1, c1, us[k], inv, j, hidden)
-            e = ts[k, j] - _output(w2, c2, hidden, j)
+            e = ts[k, j] - math.tanh(_activation(w2, c2, hidden[j], j))
             err[j] += 0.5 * ws[k] * e * e
     return err
 
@@ -114,15 +128,19 @@ def pattern_epoch(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray
     thrown past its target to the other asymptote.
     """
     m, H, n = w1.shape[0], w1.shape[1], w1.shape[2]
-    hidden = np.empty(H)
+    hiddens = np.empty((m, H))
     d1 = np.empty(H)
+    # each pattern in phases over all the axes (hidden layers, outputs, then each axis's
+    # step): an axis's step changes only its own network, so this is the arithmetic of
+    # one axis after another, while the axes' tanh calls overlap
     for k in range(us.shape[0]):
         u = us[k]
         uu = 1.0
         for i in range(n):
             uu += u[i] * u[i]
+        _hidden_all(w1, c1, u, inv, hiddens)
         for j in range(m):
-            _hidden(w1, c1, u, inv, j, hidden)
+            hidden = hiddens[j]
             act = _activation(w2, c2, hidden, j)
             out = math.tanh(act)
             # the output's slope, at least ``floor``: a tanh driven to its asymptote
@@ -168,3 +186,51 @@ def pattern_epoch(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray
                     for i in range(n):
                         w1[j, h, i] += step * d1[h] * u[i]
                 c2[j] += step * d2
+
+
+TRAINED, REFUSED_INPUT, REFUSED_UPDATE = 0, 1, 2
+"""What :func:`train` did: ran the epoch, refused a non-finite input, undid the epoch."""
+
+
+@njit(cache=True)
+def _finite(a: FloatArray) -> bool:
+    for v in a.ravel():
+        if not math.isfinite(v):
+            return False
+    return True
+
+
+@njit(cache=True)
+def train(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray, us: FloatArray,
+          ts: FloatArray, ws: FloatArray, rate: FloatArray, inv: float, normalised: bool,
+          momentum: float, v1: FloatArray, u1: FloatArray, v2: FloatArray, u2: FloatArray,
+          floor: float, secant: bool) -> int:
+    """:func:`pattern_epoch` behind the networks' guards, in one call.
+
+    An epoch given a non-finite target, input, weight or rate is not run
+    (:data:`REFUSED_INPUT`); one that leaves a weight (or, with ``momentum`` > 0, a
+    velocity) non-finite is undone (:data:`REFUSED_UPDATE`). The checks are those numpy's
+    ``isfinite(...).all()`` makes, and a step spends less on them here than on the
+    epoch; the arithmetic is :func:`pattern_epoch`'s, unchanged.
+    """
+    if not (_finite(ts) and _finite(us) and _finite(ws) and _finite(rate)):
+        return REFUSED_INPUT
+    moving = momentum > 0.0
+    k1, d1, k2, d2 = w1.copy(), c1.copy(), w2.copy(), c2.copy()
+    kv1, ku1, kv2, ku2 = v1.copy(), u1.copy(), v2.copy(), u2.copy()
+    pattern_epoch(w1, c1, w2, c2, us, ts, ws, rate, inv, normalised, momentum, v1, u1, v2,
+                  u2, floor, secant)
+    if (_finite(w1) and _finite(c1) and _finite(w2) and _finite(c2)
+            and (not moving or (_finite(v1) and _finite(u1) and _finite(v2)
+                                and _finite(u2)))):
+        return TRAINED
+    w1[:] = k1
+    c1[:] = d1
+    w2[:] = k2
+    c2[:] = d2
+    if moving:
+        v1[:] = kv1
+        u1[:] = ku1
+        v2[:] = kv2
+        u2[:] = ku2
+    return REFUSED_UPDATE

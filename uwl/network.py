@@ -203,19 +203,29 @@ class AxisNetworks:
         """
         if U.shape[0] == 0:
             return
+        v = self.velocity
+        if pattern_by_pattern:
+            # checks, epoch and undo in one compiled call: numpy's checks of these few
+            # numbers cost more than the epoch's arithmetic
+            moving = self.momentum > 0
+            velocity = ((v["W1"], v["b1"], v["W2"], v["b2"]) if moving
+                        else (_NONE3, _NONE2, _NONE2, _NONE1))
+            done = kernels.train(*self._arrays, U, T, weights, rate, self._inv_alpha,
+                                 normalised, float(self.momentum) if moving else 0.0, *velocity,
+                                 self.slope_floor, self.secant)
+            if done == kernels.REFUSED_INPUT:
+                self.refused["targets"] += 1
+            elif done == kernels.REFUSED_UPDATE:
+                self.refused["updates"] += 1
+            return
         if not (np.isfinite(T).all() and np.isfinite(U).all() and np.isfinite(weights).all()
                 and np.isfinite(rate).all()):
             self.refused["targets"] += 1  # a non-finite number never reaches the weights
             return
-        v = self.velocity
-        velocity = (v["W1"], v["b1"], v["W2"], v["b2"]) if self.momentum > 0 else None
-        kept = [a.copy() for a in (*self._arrays, *(velocity or ()))]
-        if pattern_by_pattern:
-            pattern_epoch(self._arrays, U, T, weights, rate, self.alpha, normalised,
-                          self.momentum, velocity, self.slope_floor, self.secant)
-        else:
-            batched_step(self._arrays, U, T, weights, rate, self.alpha)
-        changed = (*self._arrays, *(velocity or ()))
+        velocity = (v["W1"], v["b1"], v["W2"], v["b2"]) if self.momentum > 0 else ()
+        changed = (*self._arrays, *velocity)
+        kept = [a.copy() for a in changed]
+        batched_step(self._arrays, U, T, weights, rate, self.alpha)
         if not all(np.isfinite(a).all() for a in changed):  # overflow: undo the epoch
             self.refused["updates"] += 1
             for a, old in zip(changed, kept, strict=True):
