@@ -8,16 +8,53 @@ weight tensors, and ``tests/core/test_network.py`` checks them against torch aut
 
 Arrays: ``w1`` (m, H, n), ``c1`` (m, H), ``w2`` (m, H), ``c2`` (m); states ``us`` (N, n)
 already normalised; targets ``ts`` (N, m) already divided by K.
+
+The compiled loops are kept in numba's cache, beside this file or in ``NUMBA_CACHE_DIR``,
+so that a new process loads them rather than compiling them again. Where no cache can be
+written (a read-only install, another user's), they are compiled in each process instead,
+with one warning.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
+from collections.abc import Callable
+from typing import Any, TypeVar, cast
 
 import numpy as np
 from numba import njit
 
 from uwl.checks import FloatArray
+
+cached = True
+"""Whether the loops are cached; false once numba found nowhere to write its cache."""
+
+
+Loop = TypeVar("Loop", bound=Callable[..., Any])
+
+
+def _compiled(func: Loop) -> Loop:
+    """``func`` compiled by numba, cached where numba can write its cache, else not.
+
+    Numba refuses ``cache=True`` outright (``RuntimeError: cannot cache function ...``)
+    when neither ``NUMBA_CACHE_DIR``, nor the ``__pycache__`` beside this file, nor the
+    user's cache folder can be written: then every loop is compiled without a cache,
+    after one warning.
+    """
+    global cached
+    if cached:
+        try:
+            return cast(Loop, njit(cache=True)(func))
+        except RuntimeError as exc:
+            if "cannot cache" not in str(exc):
+                raise
+            cached = False
+            warnings.warn(f"uwl's compiled loops cannot be cached ({exc}); they are compiled "
+                          "in each process instead, which takes some seconds at the first "
+                          "step. Set NUMBA_CACHE_DIR to a writable folder to keep them.",
+                          RuntimeWarning, stacklevel=2)
+    return cast(Loop, njit(func))
 
 EPS = 1e-6
 """Keeps the normalised step finite where a tanh output saturates."""
@@ -26,7 +63,7 @@ SECANT_EDGE = 0.995
 pre-activation of an output at ±1 is infinite."""
 
 
-@njit(cache=True)
+@_compiled
 def _hidden(w1: FloatArray, c1: FloatArray, u: FloatArray, inv: float, j: int,
             hidden: FloatArray) -> None:
     # hidden_h = tanh((W1 u + b1)_h / α) (5-9), for axis network j
@@ -38,7 +75,7 @@ def _hidden(w1: FloatArray, c1: FloatArray, u: FloatArray, inv: float, j: int,
         hidden[h] = math.tanh(a * inv)
 
 
-@njit(cache=True)
+@_compiled
 def _activation(w2: FloatArray, c2: FloatArray, hidden: FloatArray, j: int) -> float:
     # the output neuron's pre-activation a, out = tanh(a)
     a = c2[j]
@@ -47,12 +84,12 @@ def _activation(w2: FloatArray, c2: FloatArray, hidden: FloatArray, j: int) -> f
     return float(a)
 
 
-@njit(cache=True)
+@_compiled
 def _output(w2: FloatArray, c2: FloatArray, hidden: FloatArray, j: int) -> float:
     return math.tanh(_activation(w2, c2, hidden, j))
 
 
-@njit(cache=True)
+@_compiled
 def output(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray, u: FloatArray,
            inv: float) -> FloatArray:
     """Outputs in [-1, 1], shape (m,), for one normalised state ``u`` (n,): a row of
@@ -66,7 +103,7 @@ def output(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray, u: Fl
     return out
 
 
-@njit(cache=True)
+@_compiled
 def forward(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray, us: FloatArray,
             inv: float) -> FloatArray:
     """Outputs in [-1, 1], shape (N, m), for normalised states ``us`` (N, n)."""
@@ -80,7 +117,7 @@ def forward(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray, us: 
     return out
 
 
-@njit(cache=True)
+@_compiled
 def _hidden_all(w1: FloatArray, c1: FloatArray, u: FloatArray, inv: float,
                 hidden: FloatArray) -> None:
     # every axis network's hidden layer for one state, into ``hidden`` (m, H): the axes
@@ -94,7 +131,7 @@ def _hidden_all(w1: FloatArray, c1: FloatArray, u: FloatArray, inv: float,
             hidden[j, h] = math.tanh(a * inv)
 
 
-@njit(cache=True)
+@_compiled
 def weighted_error(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray,
                    us: FloatArray, ts: FloatArray, ws: FloatArray, inv: float) -> FloatArray:
     """``sum_i ws_i / 2 (ts_i - out_i)^2`` per axis (5-8, 6-1): shape (m,)."""
@@ -109,7 +146,7 @@ def weighted_error(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArra
     return err
 
 
-@njit(cache=True)
+@_compiled
 def pattern_epoch(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray,
                   us: FloatArray, ts: FloatArray, ws: FloatArray, rate: FloatArray,
                   inv: float, normalised: bool, momentum: float, v1: FloatArray,
@@ -192,7 +229,7 @@ TRAINED, REFUSED_INPUT, REFUSED_UPDATE = 0, 1, 2
 """What :func:`train` did: ran the epoch, refused a non-finite input, undid the epoch."""
 
 
-@njit(cache=True)
+@_compiled
 def _finite(a: FloatArray) -> bool:
     for v in a.ravel():
         if not math.isfinite(v):
@@ -200,7 +237,7 @@ def _finite(a: FloatArray) -> bool:
     return True
 
 
-@njit(cache=True)
+@_compiled
 def train(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray, us: FloatArray,
           ts: FloatArray, ws: FloatArray, rate: FloatArray, inv: float, normalised: bool,
           momentum: float, v1: FloatArray, u1: FloatArray, v2: FloatArray, u2: FloatArray,

@@ -222,8 +222,9 @@ class AxisNetworks:
                 and np.isfinite(rate).all()):
             self.refused["targets"] += 1  # a non-finite number never reaches the weights
             return
-        velocity = (v["W1"], v["b1"], v["W2"], v["b2"]) if self.momentum > 0 else ()
-        changed = (*self._arrays, *velocity)
+        moved: tuple[FloatArray, ...] = ((v["W1"], v["b1"], v["W2"], v["b2"])
+                                         if self.momentum > 0 else ())
+        changed = (*self._arrays, *moved)
         kept = [a.copy() for a in changed]
         batched_step(self._arrays, U, T, weights, rate, self.alpha)
         if not all(np.isfinite(a).all() for a in changed):  # overflow: undo the epoch
