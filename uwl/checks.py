@@ -28,7 +28,7 @@ def as_vector(name: str, value: ArrayLike, size: int) -> FloatArray:
         ) from exc
     if arr.shape != (size,):
         raise UwlInputError(f"{name} must have shape ({size},), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():  # the method: np.all's dispatch costs more than the test
         raise UwlInputError(f"{name} must be finite, got {arr.tolist()}")
     return arr
 

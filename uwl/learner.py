@@ -511,20 +511,17 @@ class Learner:
         return self.adaptive.epoch(self.networks, U, T)
 
     def _reactive_epoch(self, k: int) -> ThreadStep:
-        steps: list[int] = []
-        inputs: list[FloatArray] = []
-        targets: list[FloatArray] = []
         target_of = self.memory.scaled_target
-        for visit in self.window:  # oldest first, so the newest pattern comes last
-            target = target_of(visit.cell)
-            if target is not None:
-                steps.append(visit.step)
-                inputs.append(visit.inputs)
-                targets.append(target)
-        if not steps:
+        # oldest first, so the newest pattern comes last; a visit whose cell holds no
+        # target is not a pattern
+        held = [(visit, target) for visit in self.window
+                if (target := target_of(visit.cell)) is not None]
+        if not held:
             return ThreadStep(np.zeros(self._m), np.zeros(self._m), 0)
-        return self.reactive.epoch(self.networks, k, np.array(steps, dtype=np.float64),
-                                   np.array(inputs), np.array(targets))
+        steps = np.array([visit.step for visit, _ in held], dtype=np.float64)
+        return self.reactive.epoch(self.networks, k, steps,
+                                   np.array([visit.inputs for visit, _ in held]),
+                                   np.array([target for _, target in held]))
 
     # -- surfaces --------------------------------------------------------------------------------
     def output(self, states: ArrayLike) -> FloatArray:
