@@ -167,6 +167,13 @@ def pattern_epoch(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray
     m, H, n = w1.shape[0], w1.shape[1], w1.shape[2]
     hiddens = np.empty((m, H))
     d1 = np.empty(H)
+    # the secant's aims, atanh of the clipped targets, all before the loop: they do not
+    # depend on the weights, and out of the loop they do not wait on its steps
+    aims = np.empty((us.shape[0], m) if secant else (0, 0))
+    if secant:
+        for k in range(us.shape[0]):
+            for j in range(m):
+                aims[k, j] = math.atanh(min(max(ts[k, j], -SECANT_EDGE), SECANT_EDGE))
     # each pattern in phases over all the axes (hidden layers, outputs, then each axis's
     # step): an axis's step changes only its own network, so this is the arithmetic of
     # one axis after another, while the axes' tanh calls overlap
@@ -190,7 +197,7 @@ def pattern_epoch(w1: FloatArray, c1: FloatArray, w2: FloatArray, c2: FloatArray
             secant_slope = slope
             if secant:
                 target = min(max(target, -SECANT_EDGE), SECANT_EDGE)
-                gap = math.atanh(target) - act
+                gap = aims[k, j] - act
                 if abs(gap) > 1e-12:
                     secant_slope = (target - out) / gap
             d2 = (target - out) * slope * ws[k]            # output delta (5-4)
