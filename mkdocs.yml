@@ -86,6 +86,7 @@ nav:
   - Concepts:
       - The method: concepts/method.md
       - Measurements and figures: concepts/measurements.md
+      - Speed: concepts/speed.md
       - Choices where the thesis is silent: choices.md
       - Social positioning: social-positioning.md
   - Results:

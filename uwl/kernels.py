@@ -32,6 +32,7 @@ cached = True
 
 
 Loop = TypeVar("Loop", bound=Callable[..., Any])
+"""A function that :func:`_compiled` compiles, its signature kept."""
 
 
 def _compiled(func: Loop) -> Loop:
@@ -55,6 +56,7 @@ def _compiled(func: Loop) -> Loop:
                           "step. Set NUMBA_CACHE_DIR to a writable folder to keep them.",
                           RuntimeWarning, stacklevel=2)
     return cast(Loop, njit(func))
+
 
 EPS = 1e-6
 """Keeps the normalised step finite where a tanh output saturates."""
