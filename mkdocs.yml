@@ -86,6 +86,7 @@ nav:
       - The method: concepts/method.md
       - Parts and recipes: concepts/parts.md
       - Measurements and figures: concepts/measurements.md
+      - Speed: concepts/speed.md
       - Choices where the thesis is silent: choices.md
       - Measurements behind the choices:
           - measurements/index.md
