@@ -144,8 +144,11 @@ class GoalAnchor:
             return y
         # a plant whose loop holds the last step's place moves from there, not from x
         origin = as_vector("step_origin(x)", self.plant.step_origin(xv), self.plant.n)
-        made = as_vector("h(x, dx)", self.plant.h(origin, goal - origin), self.plant.m)
-        return shortened(made, self.limit)
+        # shortened about the centre of the control range, as the learner sees it
+        model = self.learner.model
+        made = as_vector("h(x, dx)", model.h(origin, goal - origin), self.plant.m)
+        y = shortened(made, self.limit)
+        return y if model is self.plant else y + self.plant.control_centre
 
     def observe(self, x: ArrayLike, y: ArrayLike, x_next: ArrayLike, dR: float
                 ) -> StepMeasurement:

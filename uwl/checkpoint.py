@@ -285,6 +285,8 @@ def learner_state(learner: Checkpointed, teacher: Teacher | None = None) -> Stat
         "state_low": plant.state_low.tolist(),
         "state_high": plant.state_high.tolist(),
         "control_limit": plant.control_limit.tolist(),
+        **({"control_centre": plant.control_centre.tolist()}
+           if np.any(plant.control_centre) else {}),
         "resolution": learner.memory.resolution.tolist(),
         "config": learner.config.to_dict(),
         "seed": learner.seed,
@@ -418,8 +420,11 @@ def check_against_plant(meta: dict[str, Any], plant: Plant, source: str,
     if meta.get("format") != CHECKPOINT_FORMAT:
         raise UwlInputError(f"{source}: checkpoint format {meta.get('format')!r}, "
                             f"expected {CHECKPOINT_FORMAT}")
+    # a symmetric plant's file names no centre: zeros
+    meta = {"control_centre": [0.0] * plant.m, **meta}
     for key, value in (("state_low", plant.state_low), ("state_high", plant.state_high),
-                       ("control_limit", plant.control_limit)):
+                       ("control_limit", plant.control_limit),
+                       ("control_centre", plant.control_centre)):
         if key not in meta:
             raise UwlInputError(f"{source}: the checkpoint has no {key}")
         try:

@@ -141,20 +141,27 @@ class StateCheck:
 
 
 class ControlCheck:
-    """:func:`as_vector` and ``|y| <= K`` (with a relative tolerance of 1e-9) for one set
-    of control limits ``K``.
+    """:func:`as_vector` and ``|y - c| <= K`` (with a relative tolerance of 1e-9) for one
+    set of control limits ``K`` about their centres ``c``.
 
     Parameters
     ----------
     limit
         K per control axis.
+    centre
+        The centre of each axis's range; ``None`` or zeros for ``[-K, K]``.
     """
 
-    def __init__(self, limit: FloatArray):
+    def __init__(self, limit: FloatArray, centre: FloatArray | None = None):
         self.limit = limit
         self._bound = limit * (1 + 1e-9)
-        self._high: list[float] = self._bound.tolist()
-        self._low: list[float] = [-b for b in self._high]
+        self.centre = None if centre is None or not np.any(centre) else centre
+        if self.centre is None:
+            self._high: list[float] = self._bound.tolist()
+            self._low: list[float] = [-b for b in self._high]
+        else:
+            self._high = (self.centre + self._bound).tolist()
+            self._low = (self.centre - self._bound).tolist()
         self.size = int(limit.size)
 
     def __call__(self, name: str, value: ArrayLike) -> FloatArray:
@@ -169,9 +176,13 @@ class ControlCheck:
         if arr is not None and _within(arr, self._low, self._high):
             return arr
         yv = as_vector(name, value, self.size)
-        if np.any(np.abs(yv) > self._bound):
+        if self.centre is None and np.any(np.abs(yv) > self._bound):
             raise UwlInputError(f"{name} {yv.tolist()} exceeds the control limits "
                                 f"±{self.limit.tolist()}")
+        if self.centre is not None and not _within(yv, self._low, self._high):
+            raise UwlInputError(f"{name} {yv.tolist()} lies outside the control range "
+                                f"[{(self.centre - self.limit).tolist()}, "
+                                f"{(self.centre + self.limit).tolist()}]")
         return yv
 
 

@@ -91,7 +91,8 @@ class Controller(Protocol):
 
 
 def checked_step(x: ArrayLike, y: ArrayLike, x_next: ArrayLike, dR: float,
-                 state_low: FloatArray, state_high: FloatArray, control_limit: FloatArray
+                 state_low: FloatArray, state_high: FloatArray, control_limit: FloatArray,
+                 control_centre: FloatArray | None = None
                  ) -> tuple[FloatArray, FloatArray, FloatArray, float]:
     """One observed step, checked as every controller's ``observe`` must check it.
 
@@ -107,6 +108,8 @@ def checked_step(x: ArrayLike, y: ArrayLike, x_next: ArrayLike, dR: float,
         The state box.
     control_limit
         The limits ``K``.
+    control_centre
+        The centre of each control axis's range; ``None`` for ``[-K, K]``.
 
     Returns
     -------
@@ -124,9 +127,12 @@ def checked_step(x: ArrayLike, y: ArrayLike, x_next: ArrayLike, dR: float,
     xn = as_vector("state x_next", x_next, n)
     in_box("state x_next", xn, state_low, state_high)
     yv = as_vector("control y", y, m)
-    if np.any(np.abs(yv) > control_limit * (1.0 + LIMIT_TOLERANCE)):
-        raise UwlInputError(f"control y {yv.tolist()} exceeds the control limits "
-                            f"±{control_limit.tolist()}")
+    off = yv if control_centre is None else yv - control_centre
+    if np.any(np.abs(off) > control_limit * (1.0 + LIMIT_TOLERANCE)):
+        where = (f"±{control_limit.tolist()}" if control_centre is None else
+                 f"{(control_centre - control_limit).tolist()} to "
+                 f"{(control_centre + control_limit).tolist()}")
+        raise UwlInputError(f"control y {yv.tolist()} exceeds the control limits {where}")
     return xv, yv, xn, as_feedback(dR, binary=False)
 
 
@@ -192,9 +198,11 @@ class _FailedCheckError(Exception):
 def _check_action(y: FloatArray, plant: Plant) -> None:
     if y.shape != (plant.m,) or not np.all(np.isfinite(y)):
         raise _FailedCheckError(f"act gave {y!r}, expected a finite vector of shape ({plant.m},)")
-    if np.any(np.abs(y) > plant.control_limit * (1.0 + LIMIT_TOLERANCE)):
+    centre = getattr(plant, "control_centre", np.zeros(plant.m))
+    if np.any(np.abs(y - centre) > plant.control_limit * (1.0 + LIMIT_TOLERANCE)):
         raise _FailedCheckError(f"act gave {y.tolist()}, beyond the control limits "
-                                f"±{plant.control_limit.tolist()}")
+                                f"{(centre - plant.control_limit).tolist()} to "
+                                f"{(centre + plant.control_limit).tolist()}")
 
 
 def _fingerprint(controller: Controller) -> str | None:
@@ -223,7 +231,8 @@ def _bad_steps(plant: Plant, x: FloatArray, y: FloatArray, x_next: FloatArray, d
         "x holding NaN": (nan_x, y, x_next, dR),
         "x of the wrong shape": (np.append(x, 0.0), y, x_next, dR),
         "y of the wrong shape": (x, np.append(y, 0.0), x_next, dR),
-        "y beyond the control limits": (x, 2.0 * plant.control_limit, x_next, dR),
+        "y beyond the control limits": (x, getattr(plant, "control_centre", 0.0)
+                                        + 2.0 * plant.control_limit, x_next, dR),
         "x outside the state box": (plant.state_high + span, y, x_next, dR),
         "x_next outside the state box": (x, y, plant.state_low - span, dR),
         "dR NaN": (x, y, x_next, float("nan")),

@@ -23,6 +23,7 @@ import torch
 from numpy.typing import ArrayLike
 
 from uwl import checkpoint
+from uwl.centred import centred
 from uwl.checks import ControlCheck, FloatArray, StateCheck, as_feedback, as_vector
 from uwl.config import LearnerConfig
 from uwl.credit import penalised, salient
@@ -82,6 +83,10 @@ class Learner:
     def __init__(self, plant: Plant, config: LearnerConfig | str | None = None, seed: int = 0,
                  resolution: ArrayLike | None = None, *, teacher: Teacher | None = None):
         self.plant = plant
+        self.model = centred(plant)
+        """The plant as the learner sees it (:mod:`uwl.centred`): itself, or for a control
+        range that is not symmetric, its controls less the range's centre."""
+        self._centre = None if self.model is plant else plant.control_centre
         self.recipe: Recipe | None = None
         """The recipe the configuration came from; ``None`` for a configuration given."""
         if isinstance(config, LearnerConfig):
@@ -125,7 +130,7 @@ class Learner:
         self.step = 0
         self.window: deque[Visit] = deque(maxlen=cfg.reactive_window + 1)
         """The reactive window: the last c + 1 steps' states, oldest first (6-1)."""
-        self.hindsight = Hindsight(cfg.hindsight, plant, self.memory)
+        self.hindsight = Hindsight(cfg.hindsight, self.model, self.memory)
         """The walk's last moves, looked back on when its reward rises (:mod:`uwl.hindsight`)."""
         # what each part needs of the plant decides whether it runs (uwl.parts)
         self._use_h = on["undo by h"]
@@ -147,7 +152,7 @@ class Learner:
                                or cfg.penalty_credit != "window")
         self._idle = no_step(plant.m)  # the record of a thread the system does not run
         self._check_state = StateCheck(plant.state_low, plant.state_high)
-        self._check_control = ControlCheck(plant.control_limit)
+        self._check_control = ControlCheck(plant.control_limit, plant.control_centre)
         self.selection: ContinuousSelection | None = (
             ContinuousSelection(cfg, plant.control_limit, self.seed)
             if cfg.selection != "thesis" or cfg.dither > 0 else None)
@@ -186,11 +191,15 @@ class Learner:
         UwlInputError
             If ``x`` is not a finite state inside the box; nothing is changed.
         """
-        xv = self._check_state("state x", x)
+        y = self._act(self._check_state("state x", x), explore)
+        return y if self._centre is None else y + self._centre
+
+    def _act(self, xv: FloatArray, explore: bool) -> FloatArray:
+        """:meth:`act` around the centre of the control range (:mod:`uwl.centred`)."""
         u = self.scaling(xv)
         y = self._banded(xv, self.networks(u) * self._limit)
         if self._plans:
-            planned = plan(xv, y, self._field, self.plant, self.config.lookahead,
+            planned = plan(xv, y, self._field, self.model, self.config.lookahead,
                            self._plan_limit)
             self._planned = (xv.tobytes(), planned, y)
             y = planned
@@ -223,7 +232,7 @@ class Learner:
         if not self._band:
             return y
         band = self.config.still_band
-        move = as_vector("g(y, x)", self.plant.g(y, x), self.plant.n)
+        move = as_vector("g(y, x)", self.model.g(y, x), self.plant.n)
         if (np.all(np.abs(move) < band * self.memory.width)
                 and self.memory.target(self.memory.cell(x)) is not None):
             return self._keep(x)
@@ -231,7 +240,7 @@ class Learner:
 
     def _keep(self, x: FloatArray) -> FloatArray:
         """``h(x, 0)``, the control that keeps the state at ``x``, clipped to the limits."""
-        still = as_vector("h(x, dx)", self.plant.h(x, np.zeros_like(x)), self._m)
+        still = as_vector("h(x, dx)", self.model.h(x, np.zeros_like(x)), self._m)
         return np.clip(still, -self._limit, self._limit)
 
     def begin_walk(self) -> None:
@@ -295,6 +304,8 @@ class Learner:
         xv = self._check_state("state x", x)
         xn = self._check_state("state x_next", x_next)
         yv = self._check_control("control y", y)
+        if self._centre is not None:
+            yv = yv - self._centre
         d = as_feedback(dR, self.config.binary_feedback)
         undo = self._undo(xv, yv, xn) if d < 0 else None
         # asked of the plant before anything changes, as the undo is
@@ -354,7 +365,7 @@ class Learner:
         ``h(x, x' - x - a)`` clipped to K."""
         if not self._realised:
             return y
-        plant = self.plant
+        plant = self.model
         added = as_vector("loop_move(x, y, x_next)", plant.loop_move(x, y, x_next), plant.n)
         low, high = plant.bounds()
         # the move by the model, as Plant.step makes it (8-5): on a plant that does what it
@@ -373,7 +384,7 @@ class Learner:
 
     def _undo_target(self, x: FloatArray, x_next: FloatArray) -> FloatArray:
         """h(x', x - x') (8-7), the control that undoes the move, clipped to the limits."""
-        target = as_vector("h(x, dx)", self.plant.h(x_next, x - x_next), self._m)
+        target = as_vector("h(x, dx)", self.model.h(x_next, x - x_next), self._m)
         return np.clip(target, -self._limit, self._limit)
 
     def _select(self, k: int, x: FloatArray, y: FloatArray, x_next: FloatArray, d: float,
@@ -463,7 +474,7 @@ class Learner:
     def _stopped(self, x: FloatArray, y: FloatArray, x_next: FloatArray) -> bool:
         """Whether the plant made less than half the move its model ``g`` (8-5) says ``y``
         makes from ``x``, a move of at least a quarter of a memory cell: a wall."""
-        want = as_vector("g(y, x)", self.plant.g(y, x), self.plant.n) / self.memory.width
+        want = as_vector("g(y, x)", self.model.g(y, x), self.plant.n) / self.memory.width
         size = float(want @ want)
         if size < 0.0625:  # a quarter of a cell, in cells
             return False
@@ -514,7 +525,8 @@ class Learner:
             raise UwlInputError(f"states must have shape (N, {self.plant.n}), got {xs.shape}")
         if not np.isfinite(xs).all():
             raise UwlInputError("states must be finite, got NaN or inf")
-        return np.asarray(self.networks(self.scaling(xs)) * self._limit)
+        out = np.asarray(self.networks(self.scaling(xs)) * self._limit)
+        return out if self._centre is None else out + self._centre
 
     @property
     def refused(self) -> dict[str, int]:

@@ -1,7 +1,8 @@
 """The plant: what a control engineer subclasses (Ch. 8.2.1).
 
 A plant has a state ``x`` in a box ``X ⊂ R^n`` and a control ``y`` in
-``Y = [-K, K]^m``. It moves by ``x[k+1] = x[k] + g(y[k], x[k])`` (8-5), its inverse model
+``Y = [-K, K]^m``, or in ``[low, high]^m`` for a control that is not symmetric (a heater of
+0 to P watts). It moves by ``x[k+1] = x[k] + g(y[k], x[k])`` (8-5), its inverse model
 ``h(x, dx)`` gives the control that changes the state by ``dx`` at ``x`` (used by the
 secondary rule 8-7), and ``reward(x)`` in [0, 1] scores a state.
 """
@@ -43,7 +44,8 @@ class StateMark:
 class Plant(ABC):
     """Abstract base for plants.
 
-    Subclasses call ``super().__init__(state_low, state_high, control_limit)`` and write
+    Subclasses call ``super().__init__(state_low, state_high, control_limit)`` (or
+    ``control_low=..., control_high=...`` in place of the limit) and write
     :meth:`g` and :meth:`reward`. They also write :meth:`h`, or declare
     ``has_inverse = False`` as a class attribute, in which case the learner collects
     training data with the primary rule (8-6) alone. A subclass that does neither fails
@@ -55,6 +57,16 @@ class Plant(ABC):
         The state box ``X``, one bound per state dimension (n of each).
     control_limit
         The limit ``K`` of each control axis (m of them), so ``y`` lies in ``[-K, K]``.
+    control_low, control_high
+        In place of ``control_limit``, the lowest and highest control of each axis, as a
+        gymnasium ``Box`` has them: ``y`` lies in ``[control_low, control_high]``. The
+        learner works around the range's centre, with ``K`` half its span.
+
+    Raises
+    ------
+    UwlInputError
+        If the box or the control range is not finite and ordered, or both ``control_limit``
+        and ``control_low``/``control_high`` are given.
     """
 
     has_inverse: bool = True
@@ -75,10 +87,12 @@ class Plant(ABC):
     """The unit of the control ``y``, which figures of the outputs put on their axis (e.g.
     ``"mm"``); ``None`` leaves the axis without one."""
 
-    def __init__(self, state_low: ArrayLike, state_high: ArrayLike, control_limit: ArrayLike):
+    def __init__(self, state_low: ArrayLike, state_high: ArrayLike,
+                 control_limit: ArrayLike | None = None, *, control_low: ArrayLike | None = None,
+                 control_high: ArrayLike | None = None):
         low = np.atleast_1d(np.asarray(state_low, dtype=np.float64))
         high = np.atleast_1d(np.asarray(state_high, dtype=np.float64))
-        limit = np.atleast_1d(np.asarray(control_limit, dtype=np.float64))
+        limit, centre = _control_range(control_limit, control_low, control_high)
         if low.ndim != 1 or low.shape != high.shape:
             raise UwlInputError(
                 f"state_low and state_high must be vectors of one length, got shapes "
@@ -89,11 +103,17 @@ class Plant(ABC):
                 f"the state box needs finite bounds with low < high, got {low.tolist()} "
                 f"and {high.tolist()}"
             )
-        if limit.ndim != 1 or not np.all(np.isfinite(limit)) or not np.all(limit > 0):
-            raise UwlInputError(f"control_limit must be a vector of positive limits, got {limit}")
         self.state_low: FloatArray = low
         self.state_high: FloatArray = high
         self.control_limit: FloatArray = limit
+        """``K``, half the span of each control axis: ``y`` lies in
+        ``control_centre ± K``, which is ``[-K, K]`` for symmetric limits."""
+        self.control_centre: FloatArray = centre
+        """The middle of each control axis's range; zeros for symmetric limits."""
+        self.control_low: FloatArray = centre - limit
+        """The lowest control of each axis (a gymnasium ``Box``'s ``low``)."""
+        self.control_high: FloatArray = centre + limit
+        """The highest control of each axis (a ``Box``'s ``high``)."""
         if self.has_inverse and type(self).h is Plant.h:
             raise TypeError(f"{type(self).__name__} must define h(x, dx) or declare "
                             "has_inverse = False")
@@ -117,7 +137,8 @@ class Plant(ABC):
         Parameters
         ----------
         y
-            The control, shape ``(m,)``, already clipped to ``[-K, K]`` by :meth:`step`.
+            The control, shape ``(m,)``, already clipped to ``[control_low, control_high]``
+            (``[-K, K]``) by :meth:`step`.
         x
             The state, shape ``(n,)``.
 
@@ -242,7 +263,8 @@ class Plant(ABC):
         x
             The state, shape ``(n,)``.
         y
-            The control, shape ``(m,)``; clipped to ``[-K, K]`` before ``g`` sees it.
+            The control, shape ``(m,)``; clipped to ``[control_low, control_high]``
+            before ``g`` sees it.
 
         Returns
         -------
@@ -257,7 +279,7 @@ class Plant(ABC):
             If ``x``, ``y`` or ``g(y, x)`` is not a finite vector of the right length.
         """
         xv = as_vector("state x", x, self.n)
-        yv = np.clip(as_vector("control y", y, self.m), -self.control_limit, self.control_limit)
+        yv = np.clip(as_vector("control y", y, self.m), self.control_low, self.control_high)
         raw = xv + as_vector("g(y, x)", self.g(yv, xv), self.n)
         low, high = self.bounds()
         x_next = np.clip(raw, low, high)
@@ -362,7 +384,7 @@ def check_plant(
     worst = 0.0
     for i in range(samples):
         x = rng.uniform(low, high)
-        y = rng.uniform(-plant.control_limit, plant.control_limit)
+        y = rng.uniform(plant.control_low, plant.control_high)
         try:
             dx = np.asarray(plant.g(y, x), dtype=np.float64)
             if dx.shape != (plant.n,) or not np.all(np.isfinite(dx)):
@@ -399,3 +421,26 @@ def check_plant(
     if strict and problems:
         raise AssertionError(f"{report.plant} failed check_plant: " + "; ".join(problems))
     return report
+
+
+def _control_range(limit: ArrayLike | None, low: ArrayLike | None, high: ArrayLike | None
+                   ) -> tuple[FloatArray, FloatArray]:
+    """``K`` and the centre of the control range, from a symmetric limit or low and high."""
+    if limit is not None and (low is not None or high is not None):
+        raise UwlInputError("give control_limit (symmetric, [-K, K]) or control_low and "
+                            "control_high, not both")
+    if limit is not None:
+        k = np.atleast_1d(np.asarray(limit, dtype=np.float64))
+        if k.ndim != 1 or not np.all(np.isfinite(k)) or not np.all(k > 0):
+            raise UwlInputError(f"control_limit must be a vector of positive limits, got {k}")
+        return k, np.zeros_like(k)
+    if low is None or high is None:
+        raise UwlInputError("a plant needs its control range: control_limit K for [-K, K], "
+                            "or control_low and control_high")
+    lo = np.atleast_1d(np.asarray(low, dtype=np.float64))
+    hi = np.atleast_1d(np.asarray(high, dtype=np.float64))
+    if lo.ndim != 1 or lo.shape != hi.shape or not (
+            np.all(np.isfinite(lo)) and np.all(np.isfinite(hi)) and np.all(lo < hi)):
+        raise UwlInputError(f"control_low and control_high must be finite vectors of one "
+                            f"length with low < high, got {lo.tolist()} and {hi.tolist()}")
+    return (hi - lo) / 2.0, (hi + lo) / 2.0

@@ -133,7 +133,9 @@ class PlantEnv(gymnasium.Env[Observation, Observation]):
         if a.shape != (self.plant.m,) or not np.all(np.isfinite(a)):
             raise UwlInputError(f"action must be a finite vector of shape ({self.plant.m},), "
                                 f"got {action!r}")
-        return np.clip(a, -1.0, 1.0) * self.plant.control_limit
+        y = np.clip(a, -1.0, 1.0) * self.plant.control_limit
+        centre = self.plant.control_centre
+        return y + centre if np.any(centre) else y  # -1..1 spans the control range
 
     def _start_state(self, name: str, value: ArrayLike) -> FloatArray:
         try:
