@@ -137,7 +137,7 @@ class GoalAnchor:
         xv = self._check_state("state x", x)
         goal = self.belief.goal()
         far = (self.belief.heard > 0 and float(np.linalg.norm(
-            (goal - xv) / self.learner.memory.width)) > self.radius)
+            self.plant.difference(xv, goal) / self.learner.memory.width)) > self.radius)
         y = self.learner.act(xv, explore=explore and not far)
         self.anchored = far
         if not far:
@@ -146,7 +146,8 @@ class GoalAnchor:
         origin = as_vector("step_origin(x)", self.plant.step_origin(xv), self.plant.n)
         # shortened about the centre of the control range, as the learner sees it
         model = self.learner.model
-        made = as_vector("h(x, dx)", model.h(origin, goal - origin), self.plant.m)
+        made = as_vector("h(x, dx)", model.h(origin, self.plant.difference(origin, goal)),
+                         self.plant.m)
         y = shortened(made, self.limit)
         return y if model is self.plant else y + self.plant.control_centre
 

@@ -30,6 +30,7 @@ class Centred(Plant):
         self.has_inverse = plant.has_inverse
         self.dt = plant.dt
         self.reward_top = plant.reward_top
+        self.wraps = plant.wraps
         super().__init__(plant.state_low, plant.state_high, plant.control_limit)
         self.plant = plant
         """The plant seen."""

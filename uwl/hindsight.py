@@ -95,8 +95,8 @@ class Hindsight:
             if c in seen:
                 continue
             seen.add(c)
-            want = as_vector("h(x, dx)", self.plant.h(before.x, goal - before.x),
-                             self.plant.m)
+            want = as_vector("h(x, dx)", self.plant.h(before.x, self.plant.difference(
+                before.x, goal)), self.plant.m)
             # in equal steps of at most HINDSIGHT_SPEED K: a target at K itself would ask
             # the tanh output for its asymptote
             steps = max(1, math.ceil(float(np.max(np.abs(want) / limit)) / HINDSIGHT_SPEED
@@ -113,7 +113,7 @@ class Hindsight:
         one step (a second-order one), hindsight asks for nothing it cannot do."""
         for _ in range(steps):
             x = x + as_vector("g(y, x)", self.plant.g(y, x), self.plant.n)
-        return bool(np.all(np.abs(x - goal) <= self.memory.width))
+        return bool(np.all(np.abs(self.plant.difference(goal, x)) <= self.memory.width))
 
     # -- saving ------------------------------------------------------------------------------
     def state(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:

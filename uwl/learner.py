@@ -347,7 +347,8 @@ class Learner:
             return False
         mem = self.memory
         window = mem.credit(self.config.credit_weights, Move(self.step, x, y, x_next))
-        return all(bool(np.all(np.abs(mv.x_next - mv.x) < STOOD * mem.width))
+        return all(bool(np.all(np.abs(self.model.difference(mv.x, mv.x_next))
+                                < STOOD * mem.width))
                    for _, mv in window)
 
     def _inputs_and_cell(self, xv: FloatArray) -> tuple[FloatArray, tuple[int, ...]]:
@@ -367,13 +368,12 @@ class Learner:
             return y
         plant = self.model
         added = as_vector("loop_move(x, y, x_next)", plant.loop_move(x, y, x_next), plant.n)
-        low, high = plant.bounds()
         # the move by the model, as Plant.step makes it (8-5): on a plant that does what it
         # is told this is x_next to the bit, so y is stored exactly as the thesis stores it
-        model = np.clip(x + as_vector("g(y, x)", plant.g(y, x), plant.n) + added, low, high)
+        model, _ = plant.confine(x + as_vector("g(y, x)", plant.g(y, x), plant.n) + added)
         if np.array_equal(model, x_next):
             return y
-        made = as_vector("h(x, dx)", plant.h(x, x_next - x - added), self._m)
+        made = as_vector("h(x, dx)", plant.h(x, plant.difference(x, x_next) - added), self._m)
         return np.clip(made, -self._limit, self._limit)
 
     def _undo(self, x: FloatArray, y: FloatArray, x_next: FloatArray) -> FloatArray | None:
@@ -384,7 +384,8 @@ class Learner:
 
     def _undo_target(self, x: FloatArray, x_next: FloatArray) -> FloatArray:
         """h(x', x - x') (8-7), the control that undoes the move, clipped to the limits."""
-        target = as_vector("h(x, dx)", self.model.h(x_next, x - x_next), self._m)
+        target = as_vector("h(x, dx)", self.model.h(x_next, self.model.difference(x_next, x)),
+                           self._m)
         return np.clip(target, -self._limit, self._limit)
 
     def _select(self, k: int, x: FloatArray, y: FloatArray, x_next: FloatArray, d: float,
@@ -445,7 +446,8 @@ class Learner:
         mem, cfg = self.memory, self.config
         credited = mem.credit(cfg.credit_weights, move)
         if cfg.credit_salience > 0:  # the moves the person could see (uwl.credit)
-            sizes = [float(np.linalg.norm((mv.x_next - mv.x) / mem.width)) for _, mv in credited]
+            sizes = [float(np.linalg.norm(self.model.difference(mv.x, mv.x_next) / mem.width))
+                     for _, mv in credited]
             credited = salient(credited, sizes, cfg.credit_salience)
         cap = cfg.click_evidence
         if d > 0:  # rule 6-3 for each move the click may be about
@@ -478,7 +480,7 @@ class Learner:
         size = float(want @ want)
         if size < 0.0625:  # a quarter of a cell, in cells
             return False
-        made = float(((x_next - x) / self.memory.width) @ want)
+        made = float((self.model.difference(x, x_next) / self.memory.width) @ want)
         return made < 0.5 * size
 
     def _adaptive_epoch(self) -> ThreadStep:

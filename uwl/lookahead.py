@@ -50,13 +50,13 @@ def plan(x: FloatArray, y: FloatArray, field: Field, plant: Plant, steps: int,
         ``h(x, x_steps - x)``, shortened to within ``limit``.
     """
     # the model by hand, not plant.step: a plant's step may drive a robot, simulated or real
-    low, high = plant.bounds()
     z, control = x, y
     for k in range(steps):
-        z = np.clip(z + as_vector("g(y, x)", plant.g(control, z), plant.n), low, high)
+        z, _ = plant.confine(z + as_vector("g(y, x)", plant.g(control, z), plant.n))
         if k + 1 < steps:
             control = field(z)
-    return shortened(as_vector("h(x, dx)", plant.h(x, z - x), plant.m), limit)
+    return shortened(as_vector("h(x, dx)", plant.h(x, plant.difference(x, z)), plant.m),
+                     limit)
 
 
 def shortened(control: FloatArray, limit: FloatArray) -> FloatArray:

@@ -83,6 +83,10 @@ class Plant(ABC):
     state_marks: tuple[StateMark, ...] = ()
     """Points that figures of the state plane mark, e.g. a person at the origin; none by
     default."""
+    wraps: tuple[int, ...] = ()
+    """The state axes that wrap around their box, as an angle in ``[-π, π)`` does: a step
+    past one end comes in at the other (:meth:`confine`), and a difference of states goes
+    the short way round (:meth:`difference`). None by default: every axis has walls."""
     control_unit: str | None = None
     """The unit of the control ``y``, which figures of the outputs put on their axis (e.g.
     ``"mm"``); ``None`` leaves the axis without one."""
@@ -114,6 +118,10 @@ class Plant(ABC):
         """The lowest control of each axis (a gymnasium ``Box``'s ``low``)."""
         self.control_high: FloatArray = centre + limit
         """The highest control of each axis (a ``Box``'s ``high``)."""
+        if any(isinstance(a, bool) or not isinstance(a, int | np.integer) or not 0 <= a < low.size
+               for a in self.wraps):
+            raise UwlInputError(f"wraps must name state axes 0..{low.size - 1}, got "
+                                f"{self.wraps!r}")
         if self.has_inverse and type(self).h is Plant.h:
             raise TypeError(f"{type(self).__name__} must define h(x, dx) or declare "
                             "has_inverse = False")
@@ -280,10 +288,54 @@ class Plant(ABC):
         """
         xv = as_vector("state x", x, self.n)
         yv = np.clip(as_vector("control y", y, self.m), self.control_low, self.control_high)
-        raw = xv + as_vector("g(y, x)", self.g(yv, xv), self.n)
+        return self.confine(xv + as_vector("g(y, x)", self.g(yv, xv), self.n))
+
+    def confine(self, raw: FloatArray) -> tuple[FloatArray, bool]:
+        """A state a step reached, put into the region: stopped at its edge, or on an axis
+        of :attr:`wraps`, brought round into the box.
+
+        Parameters
+        ----------
+        raw
+            ``x + g(y, x)``, shape ``(n,)``.
+
+        Returns
+        -------
+        x_next : numpy.ndarray
+            The state inside :meth:`bounds`.
+        hit_wall : bool
+            Whether an edge stopped it (a wrap is not a wall).
+        """
         low, high = self.bounds()
-        x_next = np.clip(raw, low, high)
-        return x_next, bool(np.any(x_next != raw))
+        if not self.wraps:
+            x_next = np.clip(raw, low, high)
+            return x_next, bool(np.any(x_next != raw))
+        axes = list(self.wraps)
+        turned = raw.copy()
+        span = self.state_high[axes] - self.state_low[axes]
+        turned[axes] = self.state_low[axes] + np.mod(raw[axes] - self.state_low[axes], span)
+        x_next = np.clip(turned, low, high)
+        return x_next, bool(np.any(x_next != turned))
+
+    def difference(self, x: FloatArray, x_next: FloatArray) -> FloatArray:
+        """``x_next - x``; on an axis of :attr:`wraps`, the short way round.
+
+        Parameters
+        ----------
+        x, x_next
+            Two states, shape ``(n,)``.
+
+        Returns
+        -------
+        numpy.ndarray
+            The change from ``x`` to ``x_next``, shape ``(n,)``.
+        """
+        d: FloatArray = x_next - x
+        if self.wraps:
+            axes = list(self.wraps)
+            span = self.state_high[axes] - self.state_low[axes]
+            d[axes] = np.mod(d[axes] + span / 2.0, span) - span / 2.0
+        return d
 
     def sample_start(self, rng: np.random.Generator, where: StartKind = "any") -> FloatArray:
         """Draw a start state in the allowed region.
