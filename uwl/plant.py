@@ -258,6 +258,23 @@ class Plant(ABC):
         """
         return False
 
+    def succeeded(self, x: FloatArray) -> bool:
+        """Whether state ``x`` ends an episode as a success (a car at its flag, a gymnasium
+        env's ``terminated`` at its goal); never, by default, and the walk's success is
+        then the top reward step held (:func:`uwl.walk.held_top`).
+
+        Parameters
+        ----------
+        x
+            The state, shape ``(n,)``.
+
+        Returns
+        -------
+        bool
+            ``True`` when the episode ends at ``x``, a success.
+        """
+        return False
+
     # -- stepping --------------------------------------------------------------------------
     def bounds(self) -> tuple[FloatArray, FloatArray]:
         """The region the state may be in; the state box unless a plant narrows it."""

@@ -161,6 +161,8 @@ class WalkResult:
         ``sum_k (r_top - r(x[k+1]))`` over the walk's steps.
     failed
         Whether a fall (the plant's ``failed``) ended the walk.
+    reached
+        Whether the plant's ``succeeded`` ended the walk, a success.
     """
 
     index: int
@@ -173,6 +175,7 @@ class WalkResult:
     steps: int
     regret: float
     failed: bool = False
+    reached: bool = False
 
     def to_json(self, unit: str = "") -> dict[str, Any]:
         """The walk as JSON values.
@@ -225,7 +228,8 @@ def run_walk(controller: Controller, plant: Plant, teacher: Teacher, start: Floa
     """Drive one walk of ``steps`` steps from ``start``, learning at every step.
 
     Each step: ``y = act(x)``, the plant's step, the teacher's ΔR, ``observe``, then the
-    reward of the new state. A fall (``plant.failed``) or ``on_step`` ends the walk early.
+    reward of the new state. A fall (``plant.failed``), a success (``plant.succeeded``)
+    or ``on_step`` ends the walk early.
 
     Parameters
     ----------
@@ -269,7 +273,7 @@ def run_walk(controller: Controller, plant: Plant, teacher: Teacher, start: Floa
     top = plant.reward_top
     rewards: list[float] = []
     steps_to_top = 0 if plant.reward(x) >= top else None
-    any_wall = failed = False
+    any_wall = failed = reached = False
     for t in range(steps):
         if goal_stop and steps_to_top is not None:  # at the goal: stand still
             rewards.append(plant.reward(x))
@@ -288,13 +292,15 @@ def run_walk(controller: Controller, plant: Plant, teacher: Teacher, start: Floa
                                     f"got {type(measured).__name__}")
             record.append(index, x, x_next, r, wall, measured)
         failed = plant.failed(x_next)
+        reached = not failed and plant.succeeded(x_next)
         ended = on_step is not None and on_step(Step(t, x, y, x_next, r, wall, measured))
         x = x_next
-        if failed or ended:
+        if failed or reached or ended:
             break
     return WalkResult(index, tuple(float(v) for v in start), tuple(float(v) for v in x),
-                      held_top(rewards, top, hold, failed), steps_to_top, float(rewards[-1]),
-                      any_wall, len(rewards), float(np.sum(top - np.asarray(rewards))), failed)
+                      reached or held_top(rewards, top, hold, failed), steps_to_top,
+                      float(rewards[-1]), any_wall, len(rewards),
+                      float(np.sum(top - np.asarray(rewards))), failed, reached)
 
 
 # -- a run of walks -----------------------------------------------------------------------------

@@ -84,8 +84,8 @@ def test_walk_result_fields(social: SocialPositioning) -> None:
     assert isinstance(result, WalkResult)
     assert [f.name for f in dataclasses.fields(WalkResult)] == [
         "index", "start", "end", "success", "steps_to_top", "final_reward", "hit_wall",
-        "steps", "regret", "failed"]
-    assert result.steps == 6 and not result.failed
+        "steps", "regret", "failed", "reached"]
+    assert result.steps == 6 and not result.failed and not result.reached
     assert result.regret == pytest.approx(float(np.sum(1.0 - record.arrays()["reward"])))
     assert result.index == 2
     assert result.start == (-400.0, 700.0)
@@ -275,3 +275,28 @@ def test_a_record_needs_step_measurements(social: SocialPositioning) -> None:
     with pytest.raises(UwlInputError, match="StepMeasurement"):
         run_walk(Scripted([STAY]), social, RewardTeacher(social.reward), np.array(OFF), 1,
                  hold=1, record=Record())
+
+
+def test_a_plant_that_succeeds_ends_the_walk_as_a_success() -> None:
+    from plants.social import SocialPositioning
+
+    class Flag(SocialPositioning):
+        """The social plant whose episode ends once the robot is within 300 mm of it."""
+
+        def succeeded(self, x: np.ndarray) -> bool:
+            return bool(np.linalg.norm(x - np.array([0.0, 800.0])) < 300.0)
+
+    plant = Flag("one-peak")
+
+    class Towards:
+        def act(self, x: np.ndarray) -> np.ndarray:
+            return np.clip(np.array([0.0, 800.0]) - x, -50.0, 50.0)
+
+        def observe(self, x: object, y: object, x_next: object, dR: float) -> None:
+            return None
+
+    result = run_walk(Towards(), plant, RewardTeacher(plant.reward),
+                      np.array([0.0, 0.0]), steps=100, hold=20)
+    # 500 mm at 50 mm a step: 11 steps to come within 300 mm, then the walk ends
+    assert result.reached and result.success and result.steps == 11
+    assert not result.failed
