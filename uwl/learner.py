@@ -40,6 +40,7 @@ from uwl.probing import Prober
 from uwl.recipes import Recipe, for_teacher, recipe
 from uwl.scaling import InputScaling
 from uwl.selection import ContinuousSelection
+from uwl.stall import StallWatch
 from uwl.teacher import Teacher
 from uwl.threads import AdaptiveThread, ReactiveThread, ThreadStep, Visit, no_step
 
@@ -143,6 +144,9 @@ class Learner:
         self._track = self._hold or on["loss probes"]
         self._realised = on["realised move"]
         self._band = on["still band"]
+        self.stall = None if cfg.binary_feedback else StallWatch(type(plant).__name__)
+        """Warns once when walk after walk ends no higher than it began (:mod:`uwl.stall`);
+        ``None`` for clicks."""
         self.walk = WalkLevel()
         """The walk's reward level, which the hold and loss probes read (:mod:`uwl.level`)."""
         self._limit = plant.control_limit
@@ -253,6 +257,8 @@ class Learner:
         loop that does not call it loses neither data nor safety: the path is also cut
         wherever a move does not start where the last one ended.
         """
+        if self.stall is not None:
+            self.stall.end_walk()
         self.prober.new_walk()
         self.walk.new_walk()
         self.hindsight.clear()
@@ -335,6 +341,8 @@ class Learner:
             self.prober.content_with(cell)
         if self._wall_probe:
             self.prober.blocked(cell if stopped else None)
+        if self.stall is not None:
+            self.stall.observe(d)
         return StepMeasurement(k, yv, d, tuple(updates), len(self.memory), adaptive, reactive,
                                probed)
 
