@@ -36,6 +36,7 @@ from uwl.memory import TrainingMemory
 from uwl.network import AxisNetworks
 from uwl.plant import Plant
 from uwl.probing import Prober, below_best
+from uwl.recipes import RECIPES, Recipe
 from uwl.scaling import InputScaling
 from uwl.selection import ContinuousSelection
 from uwl.teacher import Teacher
@@ -223,6 +224,7 @@ class Checkpointed(Protocol):
     window: deque[Visit]
     hindsight: Hindsight
     selection: ContinuousSelection | None
+    recipe: Recipe | None
     walk: WalkLevel
 
 
@@ -290,6 +292,7 @@ def learner_state(learner: Checkpointed, teacher: Teacher | None = None) -> Stat
         "resolution": learner.memory.resolution.tolist(),
         "config": learner.config.to_dict(),
         "seed": learner.seed,
+        **({"recipe": learner.recipe.name} if learner.recipe is not None else {}),
         "step": learner.step,
         "prober": learner.prober.state(),
         **{f"walk_{k}": v for k, v in learner.walk.state().items()},
@@ -635,6 +638,11 @@ def _restore(meta: dict[str, Any], arrays: dict[str, np.ndarray], plant: Plant,
     if len(cells) and (np.any(cells < 0) or np.any(cells >= memory.resolution)):
         raise ValueError("memory cells outside the grid")
     learner.step = int(meta["step"])
+    name = meta.get("recipe")  # the recipe the configuration came from, where one did
+    if name is not None:
+        if not isinstance(name, str) or name not in RECIPES:
+            raise ValueError(f"an unknown recipe {name!r}")
+        learner.recipe = RECIPES[name]
     learner.walk.load({k[5:]: v for k, v in meta.items() if k.startswith("walk_")}, plant.n)
     learner.prober.load(meta["prober"])
     if learner.selection is not None and "selection" in meta:

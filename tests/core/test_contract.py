@@ -185,3 +185,15 @@ def test_a_part_on_by_default_is_off_in_words_where_the_plant_cannot_serve_it() 
     assert ("off  hindsight: needs a control for every state axis (m >= n); CartPole has "
             "m=1 controls for n=3 states") in text
     assert learner.output(np.zeros((1, 3))).shape == (1, 1)
+
+
+def test_a_checkpoint_keeps_the_recipe_the_learner_came_from(tmp_path: object) -> None:
+    from pathlib import Path
+
+    plant = SocialPositioning()
+    path = Path(str(tmp_path)) / "l.npz"
+    Learner(plant, "set_points").save(path)
+    back = Learner.load(path, plant)
+    assert back.recipe is recipe("set_points") and "recipe: set_points: " in back.describe()
+    Learner(plant, LearnerConfig()).save(path)  # a configuration given names no recipe
+    assert Learner.load(path, plant).recipe is None
