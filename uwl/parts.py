@@ -147,7 +147,8 @@ PARTS: tuple[Part, ...] = (
          ("dither", "dither_when"), lambda c: c.dither > 0, ask={"dither": 0.2}),
     Part("probes", "after a quiet spell, a move along one control axis (uwl.probing)",
          ("exploration", "probe", "exploration_after", "exploration_backoff",
-          "exploration_max_wait", "probe_shrink", "probe_block", "probe_growth"),
+          "exploration_max_wait", "probe_shrink", "probe_block", "probe_growth",
+          "quiet_per_walk"),
          lambda c: c.exploration > 0),
     Part("excursions", "a probe from a flat area is held for several steps",
          ("probe_steps", "excursion_growth", "excursion_after"),
@@ -170,6 +171,14 @@ PARTS: tuple[Part, ...] = (
     Part("lookahead", "the control goes straight to where the learnt field leads in a "
          "few steps, by h", ("lookahead",), lambda c: c.lookahead > 0,
          ("inverse", "full_control"), ask={"lookahead": 3}),
+    Part("normalised step", "each pattern's step corrects a share of its error, sized on "
+         "the output's pre-activation (secant) with a floor on its slope",
+         ("normalised_step", "secant_step", "slope_floor", "epoch"),
+         lambda c: c.normalised_step),
+    Part("target limit", "every target is kept within a share of K, short of tanh's "
+         "asymptote", ("target_limit",), lambda c: c.target_limit < 1.0),
+    Part("tie replacement", "rules 8-6 and 8-7 also replace a target on an equal gain",
+         ("replace_ties",), lambda c: c.replace_ties),
     Part("momentum", "a heavy-ball term in both threads' steps (8.3.1)", ("momentum",),
          lambda c: c.momentum > 0, ask={"momentum": 0.5}),
 )
