@@ -35,9 +35,9 @@ def casadi_cart_pole(variant: Variant = 3, integrator: Literal["rk4", "euler"] =
     Its ``h`` is derived by CasADi (closed form for Euler, a rootfinder for RK4, whose
     step is not affine in the force).
 
-    The plant has the cart-pole's box, force limit and reward (8-10), but not the rest of
-    :class:`CartPole`: it never reports a fall (``failed`` is the base plant's, always
-    false), its starts are drawn over the whole box, and, having no
+    The plant has the cart-pole's box, force limit, reward (8-10) and falls (``failed``:
+    ``|θ| > 12°``, a rate at its box's edge, the track's end), but not the rest of
+    :class:`CartPole`: its starts are drawn over the whole box, and, having no
     ``memory_resolution``, it gets the learner's default memory grid.
 
     Parameters
@@ -75,4 +75,4 @@ def casadi_cart_pole(variant: Variant = 3, integrator: Literal["rk4", "euler"] =
     rates = [theta_dot, theta_acc, x_acc] + ([s[2]] if variant == 4 else [])
     return CasadiPlant(s, u, ca.vertcat(*rates), TIME_STEP, plant.state_low, plant.state_high,
                        plant.control_limit, integrator=integrator, substeps=substeps,
-                       reward=plant.reward)
+                       reward=plant.reward, failed=plant.failed)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import casadi as ca
 import numpy as np
 import pytest
@@ -106,3 +108,34 @@ def test_mx_symbols_work_too() -> None:
     plant = CasadiPlant(x, u, xdot, 0.05, [-3.0, -8.0], [3.0, 8.0], [2.0])
     assert not plant.affine
     assert check_plant(plant, tolerance=1e-8).ok
+
+
+def test_h_says_when_its_newton_solve_does_not_converge() -> None:
+    import warnings
+
+    from uwl.models import HNotConverged
+
+    x, u = ca.SX.sym("x", 1), ca.SX.sym("u", 1)
+    plant = CasadiPlant(x, u, ca.sin(u), 1.0, [-10.0], [10.0], [1.5], integrator="euler")
+    assert not plant.affine
+    # sin(u) = 0.5: u = π/6, converged, nothing said
+    assert plant.h(np.array([0.0]), np.array([0.5]))[0] == pytest.approx(math.pi / 6)
+    assert plant.unconverged == 0
+    # sin(u) = 5 has no root: counted, and the first such solve warns with its numbers
+    with pytest.warns(HNotConverged, match=r"x=\[0.0\], dx=\[5.0\]"):
+        plant.h(np.array([0.0]), np.array([5.0]))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        plant.h(np.array([0.0]), np.array([6.0]))  # counted, not said again
+    assert plant.unconverged == 2
+
+
+def test_the_casadi_cart_pole_falls_as_the_cart_pole_does() -> None:
+    from plants.cart_pole import CartPole
+    from plants.cart_pole_casadi import casadi_cart_pole
+
+    symbolic, explicit = casadi_cart_pole(3, "rk4"), CartPole(3)
+    for state in ([0.3, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, -3.0]):
+        x = np.array(state)
+        assert symbolic.failed(x) == explicit.failed(x)
+    assert symbolic.failed(np.array([0.3, 0.0, 0.0]))

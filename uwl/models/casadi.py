@@ -16,6 +16,8 @@ control ``u`` (m) and an expression ``xdot`` of them, and gives the learner
 
 from __future__ import annotations
 
+import warnings
+from collections.abc import Callable
 from typing import Any, Literal
 
 import numpy as np
@@ -44,6 +46,11 @@ def _integrate(ca: Any, f: Any, x: Any, u: Any, dt: float, substeps: int,
             k4 = f(X + step * k3, u)
             X = X + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
     return X - x
+
+
+class HNotConverged(UserWarning):
+    """A :class:`CasadiPlant`'s inverse model ``h`` returned a Newton solve that had not
+    converged."""
 
 
 class CasadiPlant(Plant):
@@ -79,6 +86,9 @@ class CasadiPlant(Plant):
         (:func:`uwl.rewards.quantise`), or ``None`` (the default) to keep it continuous.
     newton_tolerance
         The rootfinder's absolute tolerance on its residual, where ``h`` needs one.
+    failed
+        Where an episode ends in a fall (:meth:`~uwl.plant.Plant.failed`), as a function of
+        the state; never, unless given.
 
     Raises
     ------
@@ -94,7 +104,8 @@ class CasadiPlant(Plant):
                  integrator: Integrator = "rk4", substeps: int = 1,
                  reward_weights: ArrayLike | None = None, goal: ArrayLike | None = None,
                  reward: RewardFunction | None = None, newton_tolerance: float = 1e-12,
-                 goal_radius: float = 0.0, reward_levels: int | None = None):
+                 goal_radius: float = 0.0, reward_levels: int | None = None,
+                 failed: Callable[[FloatArray], bool] | None = None):
         import casadi as ca
 
         for name, sym in (("x", x), ("u", u)):
@@ -131,10 +142,14 @@ class CasadiPlant(Plant):
         if not self.affine:
             dxs = type(x).sym("dx", self.n)
             residual = G - dxs if self.n == self.m else ca.mtimes(J.T, G - dxs)
+            self._newton_tolerance = newton_tolerance
             self._root = ca.rootfinder("h", "newton",
                                        {"x": us, "p": ca.vertcat(xs, dxs), "g": residual},
                                        {"abstol": newton_tolerance, "error_on_fail": False,
                                         "max_iter": 50})
+        self._failed = failed
+        self.unconverged = 0
+        """How many of ``h``'s Newton solves ended without converging (each warns once)."""
         self._reward = GoalReward(self.n, reward_weights, goal, reward, goal_radius,
                                   reward_levels)
         self.reward_weights, self.goal = self._reward.weights, self._reward.goal
@@ -172,8 +187,8 @@ class CasadiPlant(Plant):
         The inverse model of the secondary rule (8-7). Where :attr:`affine` holds it is the
         closed form ``J(x)⁺ (dx - g(0, x))``; otherwise the Newton rootfinder refines that
         guess, at most 50 iterations to ``newton_tolerance``. A rootfinder that does not
-        converge returns its last iterate without raising, so :func:`~uwl.check_plant`'s
-        inverse error is the test of it.
+        converge returns its last iterate: it is counted in :attr:`unconverged`, and the
+        first such solve warns (:class:`HNotConverged`) with its state and increment.
 
         Parameters
         ----------
@@ -192,7 +207,19 @@ class CasadiPlant(Plant):
         if self.affine:
             return guess
         out = self._root(guess, np.concatenate([xv, np.asarray(dx, dtype=np.float64)]))
+        if not self._root.stats().get("success", True):
+            self.unconverged += 1
+            if self.unconverged == 1:
+                warnings.warn(HNotConverged(
+                    f"h's Newton solve did not converge at x={xv.tolist()}, dx="
+                    f"{np.asarray(dx).tolist()} within 50 iterations to "
+                    f"{self._newton_tolerance:g}: its last iterate is used (counted in "
+                    "CasadiPlant.unconverged; later ones warn no more)"), stacklevel=2)
         return np.asarray(out, dtype=np.float64).reshape(self.m)
+
+    def failed(self, x: FloatArray) -> bool:
+        """Whether ``x`` ends an episode, by the ``failed`` given; never otherwise."""
+        return False if self._failed is None else bool(self._failed(x))
 
     def reward(self, x: FloatArray) -> float:  # documented by Plant.reward and GoalReward
         return self._reward(x)
