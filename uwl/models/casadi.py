@@ -218,7 +218,18 @@ class CasadiPlant(Plant):
         return np.asarray(out, dtype=np.float64).reshape(self.m)
 
     def failed(self, x: FloatArray) -> bool:
-        """Whether ``x`` ends an episode, by the ``failed`` given; never otherwise."""
+        """Whether ``x`` ends an episode, by the ``failed`` rule given; never otherwise.
+
+        Parameters
+        ----------
+        x
+            The state, shape ``(n,)``.
+
+        Returns
+        -------
+        bool
+            ``True`` when the episode ends in a fall at ``x``.
+        """
         return False if self._failed is None else bool(self._failed(x))
 
     def reward(self, x: FloatArray) -> float:  # documented by Plant.reward and GoalReward
