@@ -195,7 +195,8 @@ def run_moves(options: ReproduceOptions) -> dict[str, Any]:
 def _replay(learner: Learner, backward: bool, seed: int, steps: int, start: tuple[float, float]
             ) -> tuple[PioneerSocialPositioning, list[float]]:
     plant = PioneerSocialPositioning("one-peak", person=standing, seed=seed,
-                                     controller=ControllerParams(backward=backward), trace=True)
+                                     controller=replace(REPLAY_CONTROL, backward=backward),
+                                     trace=True)
     x = np.array(start)
     rewards = []
     for _ in range(steps):
@@ -205,6 +206,12 @@ def _replay(learner: Learner, backward: bool, seed: int, steps: int, start: tupl
     return plant, rewards
 
 
+REPLAY_CONTROL = ControllerParams(tracking=True)
+"""``ch7-pre-learnt``'s controller: the following law within the thesis's limits, which
+turns before it drives and steers round the person (its barrier, ``keep_out_mm``), over
+the safety filter (:mod:`plants.pioneer.safety`). VI-11, which drives at the asked speed
+whatever the heading, circled the goal (0/20 seeds reached the top from ahead on the
+right with uwl's default); the law was chosen on seeds 100-101."""
 PRE_LEARNERS = {"": recipe("without_hindsight").config(), "default-": recipe("default").config()}
 """The learners ``ch7-pre-learnt`` teaches on the ideal plant and replays, by the prefix of
 their replays' names: uwl's default without hindsight (the base the robot's arms were
@@ -237,14 +244,15 @@ def _replays(learner: Learner, prefix: str, seed: int, budget: Budget, folder: P
         plant, rewards = _replay(learner, backward, seed, budget.replay_steps, start)
         assert plant.trace is not None
         t = plant.trace
-        m = measure(t.robot, t.p_true, goal)
+        m = measure(t.robot, t.p_true, goal, person=t.person)
         top = next((i + 1 for i, r in enumerate(rewards) if r >= 1.0), None)
         path = float(np.sum(np.linalg.norm(np.diff(np.array(t.robot)[:, :2], axis=0), axis=1)))
         name = f"{prefix}{where}-{'backward' if backward else 'forward'}"
         metrics[name] = {"steps_to_top": top, "final_error_mm": round(m.final_distance_error_mm, 1),
                          "mean_error_mm": round(m.distance_error_mm, 1),
                          "path_mm": round(path, 1), "min_distance_mm": round(m.min_distance_mm, 1),
-                         "collisions": m.collisions, "jerk_mm_s3": round(m.jerk_mm_s3, 1)}
+                         "collisions": m.collisions, "robot_contacts": m.robot_contacts,
+                         "jerk_mm_s3": round(m.jerk_mm_s3, 1)}
         np.savez_compressed(folder / f"replay-{name}.npz", robot=np.array(t.robot),
                             person=np.array(t.person), p_true=np.array(t.p_true),
                             p_hat=np.array(t.p_hat))
@@ -533,8 +541,12 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
             "regret": round(float(np.sum(1.0 - np.asarray(true_r))), 3)}
         if robot is not None and robot.trace is not None:
             t = robot.trace
-            m = measure(t.robot, t.p_true, goal)
-            row.update({"distance_error_mm": round(m.distance_error_mm, 1),
+            m = measure(t.robot, t.p_true, goal, person=t.person)
+            row.update({"robot_contacts": m.robot_contacts,
+                        "person_contacts": m.person_contacts, "entries": m.entries,
+                        "following_distance_mm": round(m.following_distance_mm, 1),
+                        "preferred_distance_mm": round(m.preferred_distance_mm, 1),
+                        "distance_error_mm": round(m.distance_error_mm, 1),
                         "bearing_error_rad": round(m.bearing_error_rad, 4),
                         "zones": {k: round(v, 4) for k, v in m.zones.items()},
                         "min_distance_mm": round(m.min_distance_mm, 1),

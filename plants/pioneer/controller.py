@@ -61,7 +61,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from plants.pioneer.estimation import Estimate, rotation
-from plants.pioneer.spec import OMEGA_MAX_RAD_S, V_MAX_MM_S
+from plants.pioneer.spec import BODY_RADIUS_MM, OMEGA_MAX_RAD_S, PERSON_RADIUS_MM, V_MAX_MM_S
 from uwl.errors import UwlInputError
 
 
@@ -127,14 +127,26 @@ class ControllerParams:
     """The following law ignores a person's estimated speed below this (mm/s)..."""
     follow_high_mm_s: float = 400.0
     """...and takes it in full above this, in between a linear share (mm/s)."""
+    turn_first_rad: float = math.pi / 3
+    """The following law drives only when the velocity is within this of its heading (or
+    its tail, backwards); further off it turns on the spot first (rad)."""
+    keep_out_mm: float | None = 450.0
+    """The following law's barrier (new): the gap between the bodies it steers to keep,
+    the intimate zone's edge (0.45 m, :data:`plants.pioneer.metrics.ZONES_MM`); ``None``:
+    no barrier."""
+    keep_out_rate: float = 1.0
+    """``γ`` of the barrier: the gap may close at most ``γ (gap - keep_out_mm)`` (1/s)."""
 
     def __post_init__(self) -> None:
         if not self.follow_high_mm_s > self.follow_low_mm_s >= 0:
             raise UwlInputError(f"ControllerParams needs follow_high_mm_s > follow_low_mm_s "
                                 f">= 0, got {self.follow_high_mm_s!r}, "
                                 f"{self.follow_low_mm_s!r}")
+        if self.keep_out_mm is not None and not self.keep_out_mm >= 0:
+            raise UwlInputError(f"ControllerParams.keep_out_mm must be >= 0 or None, got "
+                                f"{self.keep_out_mm!r}")
         for name in ("c_v", "c_omega", "c_omega_back", "step_s", "v_max", "omega_max",
-                     "turn_gain", "backward_max_mm_s"):
+                     "turn_gain", "backward_max_mm_s", "turn_first_rad", "keep_out_rate"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise UwlInputError(f"ControllerParams.{name} must be positive, got {value!r}")
@@ -196,8 +208,57 @@ class SocialController:
         speed = float(np.hypot(*estimate.v_h))
         share = min(1.0, max(0.0, (speed - p.follow_low_mm_s)
                              / (p.follow_high_mm_s - p.follow_low_mm_s)))
-        s_d: np.ndarray = (u + share * estimate.v_h) * p.step_s
+        velocity = u + share * estimate.v_h
+        if p.keep_out_mm is not None:
+            velocity = self.keep_out(velocity, estimate, share * estimate.v_h)
+        s_d: np.ndarray = velocity * p.step_s
         return s_d
+
+    def keep_out(self, velocity: np.ndarray, estimate: Estimate,
+                 person_v: np.ndarray | None = None) -> np.ndarray:
+        """The barrier of the following law: ``velocity`` (robot frame, mm/s) turned, at its
+        speed, until the gap to the person closes at most ``γ (gap - keep_out_mm)``.
+
+        With ``n`` the unit vector from the person to the robot and ``w = u - v_h`` the
+        velocity relative to the person's, the gap's rate is ``n · w``; where
+        ``n · w < c = -γ (gap - keep_out_mm)`` the relative velocity becomes
+        ``c n + sqrt(|w|² - c²) t``, ``t`` the tangent on ``w``'s side (counter-clockwise
+        on a tie): the robot goes round the person rather than into them, as a
+        single-integrator control-barrier filter with the speed kept.
+
+        Parameters
+        ----------
+        velocity
+            The velocity the law asks for (mm/s, robot frame).
+        estimate
+            The estimate (``q``).
+        person_v
+            The person's velocity the law follows (mm/s, robot frame); ``None``: at rest.
+
+        Returns
+        -------
+        numpy.ndarray
+            The velocity to track (mm/s).
+        """
+        p = self.params
+        assert p.keep_out_mm is not None
+        q = np.asarray(estimate.q, dtype=np.float64)
+        dist = float(np.hypot(*q))
+        if dist == 0.0:
+            return velocity
+        n = -q / dist
+        v_h = np.zeros(2) if person_v is None else np.asarray(person_v, dtype=np.float64)
+        w = velocity - v_h
+        gap = dist - BODY_RADIUS_MM - PERSON_RADIUS_MM
+        c = -p.keep_out_rate * (gap - p.keep_out_mm)
+        if float(n @ w) >= c:
+            return velocity
+        t = np.array([-n[1], n[0]])
+        if float(t @ w) < 0:
+            t = -t
+        size = float(np.hypot(*w))
+        out: np.ndarray = c * n + math.sqrt(max(size * size - c * c, 0.0)) * t + v_h
+        return out
 
     def _track(self, sx: float, sy: float) -> tuple[float, float]:
         """The following law's ``(v, ω)`` for the velocity ``s_d / step_s``."""
@@ -215,6 +276,8 @@ class SocialController:
                 v = 0.0  # behind: turn towards it on the spot
         else:
             v = ux
+        if abs(alpha) > p.turn_first_rad:
+            v = 0.0  # far off the heading: turn before driving
         omega = p.turn_gain * alpha
         return (max(-p.v_max, min(p.v_max, v)),
                 max(-p.omega_max, min(p.omega_max, omega)))

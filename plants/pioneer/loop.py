@@ -11,8 +11,10 @@ simulation. Each :meth:`BehaviourLoop.cycle` is one tick of Fig. 7-1:
 4. every behaviour reads the blackboard and may post a :class:`Proposal`;
 5. the coordinator picks one: an overriding proposal (the emergency stop) beats all others,
    else the highest priority wins;
-6. the controller turns it into ``(v, ω)`` within the limits; the emergency stop checks
-   that command (:meth:`EmergencyStop.guard`), and it is sent.
+6. the controller turns it into ``(v, ω)`` within the limits; the safety filter, where
+   there is one, makes it admissible (:mod:`plants.pioneer.safety`: it keeps a margin
+   from the person); the emergency stop checks that command (:meth:`EmergencyStop.guard`),
+   the last resort, and it is sent.
 
 Behaviours are pluggable: anything with a ``name`` and ``run(board) -> Proposal | None``.
 
@@ -42,6 +44,7 @@ import numpy as np
 from plants.pioneer.braking import closure_mm
 from plants.pioneer.controller import SocialController
 from plants.pioneer.estimation import Estimate, WindowEstimator
+from plants.pioneer.safety import SafetyFilter
 from plants.pioneer.sensor import Readings, TetherSensor
 from plants.pioneer.spec import BODY_RADIUS_MM, PERSON_RADIUS_MM, TICK_S
 from uwl.errors import UwlInputError
@@ -121,6 +124,8 @@ class Blackboard:
     """The coordinator's pick."""
     command: tuple[float, float] = (0.0, 0.0)
     """The command sent, ``(v, ω)``."""
+    filtered: bool = False
+    """Whether the safety filter changed the controller's command this tick."""
     data: dict[str, Any] = field(default_factory=dict)
     """Room for user behaviours' own data."""
 
@@ -463,12 +468,17 @@ class BehaviourLoop:
         The estimator (App. VI).
     tick_s
         The clock's period (s).
+    safety
+        The safety filter between the controller and the emergency stop
+        (:class:`~plants.pioneer.safety.SafetyFilter`): the controller's command is made
+        admissible before the stop has its word; ``None``: none (the thesis's loop).
     """
 
     def __init__(self, io: RobotIO, behaviours: list[Any], controller: SocialController,
                  sensor: TetherSensor | None = None, estimator: WindowEstimator | None = None,
-                 tick_s: float = TICK_S):
+                 tick_s: float = TICK_S, safety: SafetyFilter | None = None):
         self.io, self.controller = io, controller
+        self.safety = safety
         self.sensor = sensor or TetherSensor()
         self.estimator = estimator or WindowEstimator(tick=tick_s)
         if not any(isinstance(b, EmergencyStop) for b in behaviours):
@@ -526,8 +536,14 @@ class BehaviourLoop:
             b.command = (0.0, 0.0)
         else:
             b.command = self.controller.command(b.chosen.s_d)
+            if self.safety is not None:  # below the stop: keep the margin
+                assert b.raw is not None
+                b.command = self.safety.filter(b.estimate, b.raw.v, b.raw.omega, b.command)
+        b.filtered = self.safety is not None and self.safety.active
         for beh in self.behaviours:  # the emergency stop has the last word
             if isinstance(beh, EmergencyStop):
                 b.command = beh.guard(b, b.command)
+        if self.safety is not None:
+            self.safety.record(b.command)
         self.io.send(*b.command)
         return b.command

@@ -15,7 +15,14 @@ As the social-navigation benchmarks define them (HuNavSim, SEAN, Follow-Bench), 
 - time not moving: the share of ticks the robot moves slower than ``still_mm_s = 10`` mm/s;
 - path irregularity: the robot's total turning per metre travelled (rad/m), the
   benchmarks' "path irregularity" normalised by length (our reading of it);
-- jerk: the mean size of the third difference of the robot's global position (mm/s³).
+- jerk: the mean size of the third difference of the robot's global position (mm/s³);
+- with the person's poses, **who closed the gap**: each contact, and each entry into the
+  intimate and the personal zone, is the robot's (the robot on the person) when over the
+  tick before it the robot moved towards the person faster than ``still_mm_s`` and at
+  least as fast as the person moved towards the robot, else the person's (the person on
+  the robot), as SEANavBench counts violations both ways;
+- the following distance: the mean distance between the centres, against the person's
+  preferred one, ``|p*|``.
 """
 
 from __future__ import annotations
@@ -60,6 +67,17 @@ class RunMetrics:
     """Total turning per metre travelled (rad/m); 0 for a run that did not move."""
     jerk_mm_s3: float
     """The mean size of the robot's jerk (mm/s³)."""
+    following_distance_mm: float = math.nan
+    """The mean distance between the centres, ``|p_true|`` (mm)."""
+    preferred_distance_mm: float = math.nan
+    """The person's preferred one, ``|p*|`` (mm)."""
+    robot_contacts: int | None = None
+    """The contacts the robot caused (see the module); ``None`` without the person's poses."""
+    person_contacts: int | None = None
+    """The contacts the person caused, walking into the robot."""
+    entries: dict[str, dict[str, int]] | None = None
+    """Per zone (``intimate``, ``personal``), the entries into it by ``robot`` and by
+    ``person``."""
 
     def to_dict(self) -> dict[str, Any]:
         """The measures as plain numbers, for JSON.
@@ -72,8 +90,31 @@ class RunMetrics:
         return asdict(self)
 
 
+def _closers(robot_xy: np.ndarray, person_xy: np.ndarray, onsets: np.ndarray,
+             tick_s: float, still_mm_s: float) -> tuple[int, int]:
+    """``(robot's, person's)``: who closed the gap over the tick before each onset."""
+    mine = theirs = 0
+    for k in onsets:
+        if k < 1:
+            theirs += 1  # from the start: placed so, no one moved
+            continue
+        line = person_xy[k - 1] - robot_xy[k - 1]
+        size = float(np.hypot(*line))
+        if size == 0.0:
+            mine += 1
+            continue
+        u = line / size
+        robot_toward = float((robot_xy[k] - robot_xy[k - 1]) @ u) / tick_s
+        person_toward = float(-(person_xy[k] - person_xy[k - 1]) @ u) / tick_s
+        if robot_toward > still_mm_s and robot_toward >= person_toward:
+            mine += 1
+        else:
+            theirs += 1
+    return mine, theirs
+
+
 def measure(robot: ArrayLike, p_true: ArrayLike, goal: ArrayLike, tick_s: float = 0.1,
-            still_mm_s: float = 10.0) -> RunMetrics:
+            still_mm_s: float = 10.0, person: ArrayLike | None = None) -> RunMetrics:
     """The measures of a run.
 
     Parameters
@@ -88,6 +129,9 @@ def measure(robot: ArrayLike, p_true: ArrayLike, goal: ArrayLike, tick_s: float 
         The time between ticks (s).
     still_mm_s
         Slower than this the robot counts as not moving (mm/s).
+    person
+        The person's global poses, one row ``(x, y, θ)`` per tick: with them the contacts
+        and the zones' entries are split by who closed the gap; ``None``: not split.
 
     Returns
     -------
@@ -126,6 +170,24 @@ def measure(robot: ArrayLike, p_true: ArrayLike, goal: ArrayLike, tick_s: float 
     irregularity = float(np.sum(turn)) / length_m if length_m > 0 else 0.0
     jerk = (np.linalg.norm(np.diff(xy, n=3, axis=0), axis=1) / tick_s ** 3
             if len(xy) >= 4 else np.zeros(1))
+    robot_contacts = person_contacts = None
+    entries = None
+    if person is not None:
+        people = np.asarray(person, dtype=np.float64)
+        if people.shape != poses.shape:
+            raise UwlInputError(f"person must be shaped as robot, {poses.shape}, got "
+                                f"{people.shape}")
+        hxy = people[:, :2]
+        starts = np.concatenate([[0] if touching[0] else [], onsets]).astype(int)
+        robot_contacts, person_contacts = _closers(xy, hxy, starts, tick_s, still_mm_s)
+        entries = {}
+        for name, _, high in ZONES_MM[:2]:
+            inside = gap < high
+            into = np.flatnonzero(inside[1:] & ~inside[:-1]) + 1
+            into = np.concatenate([[0] if inside[0] else [], into]).astype(int)
+            r, h = _closers(xy, hxy, into, tick_s, still_mm_s)
+            entries[name] = {"robot": r, "person": h}
     return RunMetrics(float(np.mean(err)), float(err[-1]), float(np.mean(bearing)), zones,
                       float(np.min(gap)), collisions, contact, still, irregularity,
-                      float(np.mean(jerk)))
+                      float(np.mean(jerk)), float(np.mean(dist)), float(np.hypot(*g)),
+                      robot_contacts, person_contacts, entries)

@@ -46,12 +46,16 @@ from plants.pioneer.loop import (
 )
 from plants.pioneer.people import CorridorWalker, Person, ReactingWalker, StandingPerson
 from plants.pioneer.robot import Pose, RobotParams
+from plants.pioneer.safety import SafetyFilter, SafetyParams
 from plants.pioneer.sensor import TetherSensor
 from plants.pioneer.simulation import World, place_beside
 from plants.preference import Preference
 from plants.social import SocialPositioning
 from uwl.checks import FloatArray
 from uwl.errors import UwlInputError
+
+SAFETY = SafetyParams()
+"""The plant's default safety filter: CrowdNav's 0.2 m, a person who may stop or turn."""
 
 PersonFactory = Callable[[int], Person]
 """Makes the person of a placement from a seed."""
@@ -155,6 +159,8 @@ class TickTrace:
     """The command sent ``(v, ω)``."""
     stopped: list[bool] = field(default_factory=list)
     """Whether the emergency stop won the tick."""
+    filtered: list[bool] = field(default_factory=list)
+    """Whether the safety filter changed the controller's command."""
     target: list[tuple[float, float]] = field(default_factory=list)
     """The step's ``y``, the displacement asked for (mm, person frame)."""
 
@@ -214,6 +220,10 @@ class PioneerSocialPositioning(SocialPositioning):
     person_decel
         The deceleration the emergency stop takes the person to brake with (mm/s²,
         :class:`~plants.pioneer.loop.EmergencyStop`); 0 takes them to keep their pace.
+    safety
+        The safety filter's constants (:class:`~plants.pioneer.safety.SafetyFilter`,
+        below the emergency stop: the robot keeps CrowdNav's 0.2 m from the person);
+        ``None``: no filter, the emergency stop alone (the thesis's loop).
 
     Raises
     ------
@@ -229,7 +239,8 @@ class PioneerSocialPositioning(SocialPositioning):
                  ticks_per_step: int = 10, trace: bool = False, walls: bool = False,
                  odometry: tuple[float, float] = (0.0, 0.0),
                  servo_gain: float | None = None, hold_place: bool = False,
-                 hold_credit: bool = False, person_decel: float = PERSON_DECEL_MM_S2):
+                 hold_credit: bool = False, person_decel: float = PERSON_DECEL_MM_S2,
+                 safety: SafetyParams | None = SAFETY):
         super().__init__(preference)
         if not isinstance(ticks_per_step, int) or ticks_per_step < 1:
             raise UwlInputError(f"ticks_per_step must be an integer >= 1, got {ticks_per_step!r}")
@@ -245,6 +256,7 @@ class PioneerSocialPositioning(SocialPositioning):
         self.hold_place = bool(hold_place)
         self.hold_credit = bool(hold_credit)
         self.person_decel = float(person_decel)
+        self.safety = safety
         self.trace: TickTrace | None = TickTrace() if trace else None
         self.world: World | None = None
         self.loop: BehaviourLoop | None = None
@@ -289,8 +301,12 @@ class PioneerSocialPositioning(SocialPositioning):
         rp = self.robot_params
         stop = EmergencyStop(decel=rp.accel, lag_s=rp.lag_ticks * rp.tick,
                              person_decel=self.person_decel)
+        guard = None
+        if self.safety is not None:
+            guard = SafetyFilter(rp, self.safety)
+            guard.reset(self.world.robot.v)
         self.loop = BehaviourLoop(self.world, [stop, self._social], self.controller,
-                                  self.sensor, est, rp.tick)
+                                  self.sensor, est, rp.tick, safety=guard)
         self._last = np.asarray(x, dtype=np.float64).copy()
         self._ref = None
         self._added = None
@@ -407,6 +423,7 @@ class PioneerSocialPositioning(SocialPositioning):
         t.p_hat.append((float(ph[0]), float(ph[1])))
         t.command.append(b.command)
         t.stopped.append(b.chosen is not None and b.chosen.override)
+        t.filtered.append(b.filtered)
         t.target.append((float(y[0]), float(y[1])))
 
     def __repr__(self) -> str:
