@@ -27,7 +27,7 @@ et al. 2019, *Control barrier functions: theory and applications*):
   ``v_max`` among them: the robot makes way rather than stopping in the person's path.
 
 The rollouts are in the robot's frame of the tick, from the estimate (``q``, the
-person's velocity ``s_h / window``) and the robot's reported speeds; the commands still in
+person's filtered velocity ``v_h`` while they move) and the robot's reported speeds; the commands still in
 the lag are the filter's own record of what was sent (:meth:`SafetyFilter.record`).
 """
 
@@ -54,10 +54,12 @@ class SafetyParams:
 
     margin_mm: float = DISCOMFORT_MM
     """The gap between the bodies the robot keeps (mm): CrowdNav's discomfort distance."""
-    person_decel: float = 1000.0
-    """How hard the person may brake along their velocity in the backup (mm/s²): the
-    corridor walker's 1 m/s² (:class:`~plants.pioneer.people.WalkerParams`); 0 takes them to
-    keep their velocity, ``inf`` to stop at once."""
+    person_decel: float = 2000.0
+    """How hard the person may brake along their velocity in the backup (mm/s²): twice
+    the corridor walker's 1 m/s² (:class:`~plants.pioneer.people.WalkerParams`), as the
+    reacting walker's pull may slow them at up to 2 m/s²
+    (:class:`~plants.pioneer.people.SocialForceParams`); 0 takes them to keep their
+    velocity, ``inf`` to stop at once."""
     scales: tuple[float, ...] = (1.0, 0.8, 0.6, 0.4, 0.2, 0.1)
     """The shares of the asked ``v`` tried, largest first, before ``v = 0``."""
     person_radius_mm: float = PERSON_RADIUS_MM
@@ -229,8 +231,8 @@ class SafetyFilter:
             return command
         q = np.asarray(estimate.q, dtype=np.float64)
         person_v = np.zeros(2)
-        if estimate.moving and estimate.window_s > 0:
-            person_v = np.asarray(estimate.s_h, dtype=np.float64) / estimate.window_s
+        if estimate.moving:
+            person_v = np.asarray(estimate.v_h, dtype=np.float64)
         margin = self.params.margin_mm
         rp = self.robot
         # far enough that nothing can close the gap within the horizon: no rollout
