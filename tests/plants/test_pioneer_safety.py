@@ -87,7 +87,7 @@ def test_the_filter_makes_way_for_a_person_walking_at_the_robot() -> None:
     z = np.zeros(2)
     # the person 800 mm ahead, walking at the robot at 1 m/s: backing away keeps most
     est = Estimate(np.array([800.0, 0.0]), z, np.array([-500.0, 0.0]), math.pi,
-                   np.array([-800.0, 0.0]), True, 0.5)
+                   np.array([-800.0, 0.0]), True, 0.5, np.array([-1000.0, 0.0]))
     v, _ = guard.filter(est, 0.0, 0.0, (0.0, 0.0))
     assert v < 0
 
