@@ -49,7 +49,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from lab.reproduce import ReproduceOptions
-from lab.reproduce.clicks import Route, SimulatedPerson
+from lab.reproduce.clicks import COMMENT_RATE, Route, SimulatedPerson
 from lab.reproduce.common import (
     LabBudget,
     rate,
@@ -62,15 +62,18 @@ from lab.reproduce.common import (
 from plants.pioneer.controller import ControllerParams
 from plants.pioneer.estimation import WindowEstimator, robot_step, rotation
 from plants.pioneer.metrics import measure
-from plants.pioneer.people import StandingPerson
+from plants.pioneer.people import COMPANION, SLOW_COMPANION, StandingPerson
 from plants.pioneer.plant import (
     PioneerSocialPositioning,
+    companion_on,
     reacting_on,
+    slow_companion_on,
     standing,
     walking,
     walking_on,
 )
 from plants.pioneer.robot import Pose, RobotParams
+from plants.pioneer.safety import SafetyParams
 from plants.pioneer.simulation import World
 from plants.pioneer.teacher import SeesTheRobot
 from plants.preference import Peak, Preference
@@ -80,6 +83,7 @@ from uwl.checks import FloatArray
 from uwl.config import LearnerConfig
 from uwl.controller import Controller
 from uwl.learner import Learner
+from uwl.people import Late, ReactionDelay
 from uwl.recipes import ROBOT_LOOKAHEAD, ROBOT_TARGET_LIMIT, recipe
 from uwl.teacher import RewardTeacher, Teacher
 from uwl.walk import WalkProtocol, draw_starts, held_top, run_walk, run_walks
@@ -288,7 +292,8 @@ allowed."""
 # -- follow-walking ----------------------------------------------------------------------------
 LEARNER_ARMS = ("ideal", "robot-thesis-limits", "robot-fast", "ideal-realised",
                 "robot-fast-realised", "robot-fast-braking-realised", "ideal-anchored",
-                "robot-fast-anchored", "robot-fast-braking-anchored")
+                "robot-fast-anchored", "robot-fast-braking-anchored", "ideal-default",
+                "robot-fast-default")
 """The arms that learn: the ideal plant; the robot at the thesis's limits and a fast one,
 both with the following law, the region's wall and the place-holding servo, driving
 backwards when allowed; and the ideal plant and the fast robot again with a learner that
@@ -315,11 +320,13 @@ displacement's, from the place the servo holds (:meth:`uwl.plant.Plant.step_orig
 Chosen on seeds 100-119 among 0.2 (the learner's target limit, the ideal plant's anchored
 arm's), 0.5 and 1; ``docs/choices.md``."""
 ARM_FORMATS = {"ideal-anchored": 2, "robot-fast-anchored": 3, "robot-fast-braking-anchored": 3}
+# (FOLLOW_FORMAT 4: the safety filter, the companion and the measures of who closed the gap)
 """Per arm, bumped when that arm's computation changes, so that its stored results alone are
 redone (1 when not named)."""
 TAUGHT_ARMS = ("robot-fast-taught", "robot-fast-forward-taught", "robot-fast-reacting-taught",
                "robot-thesis-limits-reacting-taught", "robot-fast-vi11-taught",
-               "robot-fast-braking-taught")
+               "robot-fast-braking-taught", "robot-fast-unaware-taught",
+               "robot-thesis-limits-taught")
 """The arms whose displacement is the taught one, ``y = clip(p* - p̂, ±K)``, in place of the
 learner (nothing learnt): what each robot realises of a perfect behaviour. Their servo
 starts each step from the estimate (no ``hold_place``): the taught displacement is a whole
@@ -328,13 +335,28 @@ seeds 0-7 it halved the fast robot's top share, 0.07 against VI-11's 0.13). ``-v
 with VI-11 and feed-forward, without the wall, the servo or a walk under way: the method
 these protocols used before the following law. ``-braking-`` arms' emergency stop takes the
 person to brake at :data:`BRAKING_PERSON_DECEL` (the others': to keep their velocity)."""
+SAFETY_MARGIN_MM = 300.0
+"""The follow-walking arms' safety margin (mm): CrowdNav's 0.2 m and 0.1 m for the
+estimate's error. Chosen on seeds 100-102 (8 walks, the taught displacement) among 200,
+300 and 400: one contact of the robot's at 200, none at 300, and the top share 0.33, 0.31
+and 0.15."""
+COMPANION_SAFETY = SafetyParams(margin_mm=SAFETY_MARGIN_MM, turn_rate=COMPANION.turn_rate,
+                                person_decel=COMPANION.accel)
+"""The safety filter behind the companion: the person may stop at their 1 m/s² or walk a
+corner either way at their π/4 rad/s (the robot knows whom it walks with). With the
+corridor walker's π/2 and 2 m/s² instead, on seeds 100-101 with the taught displacement,
+the top share fell from 0.33 to 0.09."""
+PEOPLE_COMMENT_RATE = 0.05
+"""The ``-default`` arms' person comments on 5% of steps (the people issue's rate)."""
+PEOPLE_DELAY = ReactionDelay(0.0, 3.0)
+"""...0 to 3 s late, and 10% of their clicks are wrong (``ch6-clicks``' person)."""
 BRAKING_PERSON_DECEL = 2000.0
 """``person_decel`` of the ``-braking-`` arms' emergency stop (mm/s²): what the walker's
 corners, π/2 rad/s at up to 1.3-1.4 m/s, take off their speed along the line to the robot,
 and more than their stops (1 m/s²). Set from the walker's model, not chosen on runs."""
 ARMS = LEARNER_ARMS + TAUGHT_ARMS
 """Every arm of ``follow-walking``."""
-IDEAL_ARMS = ("ideal", "ideal-realised", "ideal-anchored")
+IDEAL_ARMS = ("ideal", "ideal-realised", "ideal-anchored", "ideal-default")
 """The arms on the ideal plant."""
 ROBOT_ARMS = tuple(a for a in ARMS if a not in IDEAL_ARMS)
 
@@ -396,12 +418,18 @@ class SideTeacher(Teacher):
         The plant whose ``preference`` names the side.
     seed
         Seeds each side's person.
+    comment_rate
+        The share of steps each person comments on (``ch6-clicks``' 8.4% by default).
     """
 
-    def __init__(self, plant: SocialPositioning, seed: int):
+    binary = True
+
+    def __init__(self, plant: SocialPositioning, seed: int,
+                 comment_rate: float = COMMENT_RATE):
         self.plant = plant
+        self.comment_rate = comment_rate
         self.persons = {pref.name: SimulatedPerson(Route(pref.name, pref.peaks[0].center),
-                                                   seed=seed + i)
+                                                   comment_rate=comment_rate, seed=seed + i)
                         for i, pref in enumerate((LEFT, RIGHT))}
 
     def _current(self) -> SimulatedPerson:
@@ -450,8 +478,13 @@ def arm_config(arm: str) -> LearnerConfig:
     return recipe("without_hindsight").config()
 
 
-def _person(plant: SocialPositioning, seed: int) -> Teacher:
-    clicks = SideTeacher(plant, seed)
+def _person(plant: SocialPositioning, seed: int, people: bool = False) -> Teacher:
+    """The arm's clicking person; with ``people``, the people issue's: comments on
+    :data:`PEOPLE_COMMENT_RATE` of steps, clicks 0-3 s late (:class:`uwl.people.Late`)."""
+    clicks: Teacher = SideTeacher(plant, seed)
+    if people:
+        clicks = Late(SideTeacher(plant, seed, PEOPLE_COMMENT_RATE), PEOPLE_DELAY,
+                      plant.dt, seed=seed)
     return SeesTheRobot(clicks, plant) if isinstance(plant, PioneerSocialPositioning) else clicks
 
 
@@ -472,22 +505,33 @@ def follow_plant(arm: str, seed: int) -> SocialPositioning:
     """
     if arm in IDEAL_ARMS:
         return SocialPositioning(LEFT)
-    name = arm.removesuffix("-taught").removesuffix("-realised").removesuffix("-anchored")
+    name = arm
+    for tail in ("-taught", "-realised", "-anchored", "-default"):
+        name = name.removesuffix(tail)
     robot = FAST_ROBOT if "fast" in name else RobotParams()
     control = FAST_TRACKING if "fast" in name else THESIS_TRACKING
     if "forward" in name:
         control = replace(control, backward=False)
-    react = name.endswith("reacting")
+    person: Any = companion_on  # by default, a companion who reacts to the robot
+    safety = COMPANION_SAFETY
+    if name.startswith("robot-thesis-limits"):
+        person = slow_companion_on
+        safety = SafetyParams(margin_mm=SAFETY_MARGIN_MM, turn_rate=SLOW_COMPANION.turn_rate,
+                              person_decel=SLOW_COMPANION.accel)
+    if name.endswith("-reacting"):  # the corridor's pace, reacting
+        person, safety = reacting_on, SafetyParams(margin_mm=SAFETY_MARGIN_MM)
+    if "unaware" in name:  # the corridor walker, who does not see the robot
+        person, safety = walking_on, SafetyParams(margin_mm=SAFETY_MARGIN_MM)
     person_decel = BRAKING_PERSON_DECEL if "braking" in name else 0.0
     if name == "robot-fast-vi11":  # the method before the following law
         return PioneerSocialPositioning(LEFT, person=walking, seed=seed, robot=robot,
                                         controller=FAST_CONTROL, trace=True,
-                                        odometry=ODOMETRY)
-    return PioneerSocialPositioning(LEFT, person=reacting_on if react else walking_on,
+                                        odometry=ODOMETRY, safety=None)
+    return PioneerSocialPositioning(LEFT, person=person,
                                     seed=seed, robot=robot, controller=control, trace=True,
                                     walls=True, odometry=ODOMETRY, servo_gain=SERVO_GAIN,
                                     hold_place=not arm.endswith("-taught"),
-                                    person_decel=person_decel)
+                                    person_decel=person_decel, safety=safety)
 
 
 def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
@@ -499,14 +543,17 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
     (:class:`uwl.anchor.GoalAnchor`)."""
     plant = follow_plant(arm, seed)
     learner: Controller
+    people = arm.endswith("-default")
+    teacher = _person(plant, seed, people)
     if arm.endswith("-taught"):
         learner = TaughtDisplacement(plant)
+    elif people and config is None:  # uwl's default for the person it is taught by
+        learner = Learner(plant, teacher=teacher, seed=seed)
     else:
         learner = Learner(plant, config or arm_config(arm), seed=seed)
         if arm.endswith("-anchored"):
             step = None if arm in IDEAL_ARMS else ROBOT_ANCHOR_STEP
             learner = GoalAnchor(learner, radius=ANCHOR_RADIUS, step=step)
-    teacher = _person(plant, seed)
     starts = draw_starts(plant, budget.walks, budget.slope_starts, seed)
     walks: list[dict[str, Any]] = []
     est_error: list[float] = []
@@ -572,7 +619,7 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
             if est_error else None}
 
 
-FOLLOW_FORMAT = 3
+FOLLOW_FORMAT = 4
 """Bumped when an arm's computation changes, so that its stored results are redone."""
 
 

@@ -99,6 +99,18 @@ class WalkerParams:
                                 f"{self.accel}")
 
 
+COMPANION = WalkerParams(speed_range=(600.0, 1000.0), turn_rate=math.pi / 4)
+"""A person walking with a robot (our choice, new): 0.6-1.0 m/s, corners at π/4 rad/s.
+A place 1 m beside a walker who turns at π/2 rad/s moves at 1.5 m/s on top of their pace,
+the fast robot's whole limit; at π/4 it moves at 0.8 m/s. Chosen on seeds 100-101 among
+the corridor walker's 0.8-1.4 m/s at π/2, 0.8-1.2 at π/4 and 0.6-1.0 at π/4 with 0.5 m/s²
+(``docs/following.md``)."""
+SLOW_COMPANION = WalkerParams(speed_range=(300.0, 450.0), turn_rate=math.pi / 8,
+                              accel=500.0)
+"""A person slow enough for the thesis's limits (500 mm/s, π/4 rad/s): 0.3-0.45 m/s,
+corners at π/8 rad/s, so that a place 1 m beside them moves at under 0.45 + 0.4 m/s."""
+
+
 class CorridorWalker:
     """A person who walks a turning corridor with stops; seeded.
 

@@ -44,7 +44,14 @@ from plants.pioneer.loop import (
     EmergencyStop,
     SocialPositioningBehaviour,
 )
-from plants.pioneer.people import CorridorWalker, Person, ReactingWalker, StandingPerson
+from plants.pioneer.people import (
+    COMPANION,
+    SLOW_COMPANION,
+    CorridorWalker,
+    Person,
+    ReactingWalker,
+    StandingPerson,
+)
 from plants.pioneer.robot import Pose, RobotParams
 from plants.pioneer.safety import SafetyFilter, SafetyParams
 from plants.pioneer.sensor import TetherSensor
@@ -123,6 +130,40 @@ def reacting_on(seed: int) -> Person:
         The walker, :class:`~plants.pioneer.people.ReactingWalker`.
     """
     return ReactingWalker(seed=seed, walking=True)
+
+
+def companion_on(seed: int) -> Person:
+    """A reacting walker at a companion's pace, already under way, drawn from ``seed``.
+
+    Parameters
+    ----------
+    seed
+        Fixes the walk.
+
+    Returns
+    -------
+    Person
+        :class:`~plants.pioneer.people.ReactingWalker` with
+        :data:`~plants.pioneer.people.COMPANION`'s ranges.
+    """
+    return ReactingWalker(seed=seed, params=COMPANION, walking=True)
+
+
+def slow_companion_on(seed: int) -> Person:
+    """A reacting walker slow enough for the thesis's limits, already under way.
+
+    Parameters
+    ----------
+    seed
+        Fixes the walk.
+
+    Returns
+    -------
+    Person
+        :class:`~plants.pioneer.people.ReactingWalker` with
+        :data:`~plants.pioneer.people.SLOW_COMPANION`'s ranges.
+    """
+    return ReactingWalker(seed=seed, params=SLOW_COMPANION, walking=True)
 
 
 def reacting(seed: int) -> Person:

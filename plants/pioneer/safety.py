@@ -27,8 +27,9 @@ et al. 2019, *Control barrier functions: theory and applications*):
   ``v_max`` among them: the robot makes way rather than stopping in the person's path.
 
 The rollouts are in the robot's frame of the tick, from the estimate (``q``, the
-person's filtered velocity ``v_h`` while they move) and the robot's reported speeds; the commands still in
-the lag are the filter's own record of what was sent (:meth:`SafetyFilter.record`).
+person's filtered velocity ``v_h`` while they move) and the robot's reported speeds; the
+commands still in the lag are the filter's own record of what was sent
+(:meth:`SafetyFilter.record`).
 """
 
 from __future__ import annotations
