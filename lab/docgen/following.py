@@ -22,7 +22,14 @@ from typing import Any
 
 from lab.docgen import pages
 from lab.docgen.format import IQR_N, NONE, fixed, spread
-from lab.reproduce.robot import ANCHOR_RADIUS, BRAKING_PERSON_DECEL, ROBOT_ANCHOR_STEP
+from lab.reproduce.robot import (
+    ANCHOR_RADIUS,
+    BRAKING_PERSON_DECEL,
+    PEOPLE_COMMENT_RATE,
+    ROBOT_ANCHOR_STEP,
+    SAFETY_MARGIN_MM,
+)
+from plants.pioneer.people import COMPANION, SLOW_COMPANION
 from uwl.belief import GoalBelief
 from uwl.checkpoint import atomic_write_bytes
 
@@ -40,12 +47,16 @@ LEARNER_NAMES = {"ideal": "ideal plant", "robot-thesis-limits": "robot, thesis's
                  "robot-fast-braking-realised": "robot, fast, realised move, braking person",
                  "ideal-anchored": "ideal plant, anchored",
                  "robot-fast-anchored": "robot, fast, anchored",
-                 "robot-fast-braking-anchored": "robot, fast, anchored, braking person"}
+                 "robot-fast-braking-anchored": "robot, fast, anchored, braking person",
+                 "ideal-default": "ideal plant, uwl's default, 5% late clicks",
+                 "robot-fast-default": "robot, fast, uwl's default, 5% late clicks"}
 TAUGHT_NAMES = {"robot-fast-taught": "fast", "robot-fast-forward-taught": "fast, forwards only",
                 "robot-fast-reacting-taught": "fast, reacting person",
                 "robot-thesis-limits-reacting-taught": "thesis's limits, reacting person",
                 "robot-fast-vi11-taught": "fast, VI-11 (before)",
-                "robot-fast-braking-taught": "fast, braking person"}
+                "robot-fast-braking-taught": "fast, braking person",
+                "robot-fast-unaware-taught": "fast, corridor walker (unaware)",
+                "robot-thesis-limits-taught": "thesis's limits, slow companion"}
 ALL_NAMES = {**LEARNER_NAMES, **{k: f"taught: {v}" for k, v in TAUGHT_NAMES.items()}}
 LEARNERS = tuple(LEARNER_NAMES)
 TAUGHT = tuple(TAUGHT_NAMES)
@@ -136,6 +147,11 @@ def _braking_anchored(follow: dict[str, Any]) -> str:
             f"{a['late_zones']['intimate']:.0%} → {b['late_zones']['intimate']:.0%}. ")
 
 
+def _who(a: dict[str, Any], f: Callable[[dict[str, Any]], str]) -> str:
+    """``f(a)`` where the arm was measured with who closed the gap, else —."""
+    return f(a) if "robot_contacts" in a else NONE
+
+
 def _robot(f: Callable[[dict[str, Any]], str]) -> Callable[[dict[str, Any]], str]:
     return lambda a: f(a) if "collisions" in a else NONE
 
@@ -148,6 +164,20 @@ ROBOT_ROWS: list[Row] = [
     ("smallest distance between bodies (mm)",
      _robot(lambda a: spread(a["min_distance_mm"], IQR_N))),
     ("collisions, all seeds", _robot(lambda a: str(a["collisions"]))),
+    ("contacts the robot caused, all seeds (seeds with one)",
+     _robot(lambda a: _who(a, lambda v: f"{v['robot_contacts']} "
+                       f"({v['seeds_with_robot_contact']})"))),
+    ("contacts the person caused, all seeds",
+     _robot(lambda a: _who(a, lambda v: str(v["person_contacts"])))),
+    ("entries into the intimate zone, robot / person",
+     _robot(lambda a: _who(a, lambda v: f"{v['entries']['intimate']['robot']} / "
+                       f"{v['entries']['intimate']['person']}"))),
+    ("entries into the personal zone, robot / person",
+     _robot(lambda a: _who(a, lambda v: f"{v['entries']['personal']['robot']} / "
+                       f"{v['entries']['personal']['person']}"))),
+    ("following distance, late walks (mm; preferred: the taught place's)",
+     _robot(lambda a: _who(a, lambda v: f"{spread(v['late_following_distance_mm'], IQR_N)}; "
+                       f"{v['preferred_distance_mm']:.0f}"))),
     ("closing speed at contact (mm/s), contacts after a walk's first tick",
      _robot(lambda a: spread(a.get("contact_speed_mm_s"), IQR_N) if a["collisions"] else NONE)),
     ("share of time not moving, late walks", _robot(lambda a: spread(a["still_share"], IQR_N, 2))),
@@ -194,6 +224,65 @@ TAUGHT_ROWS: list[Row] = [
 """The taught displacement's table."""
 
 
+def targets(replay: dict[str, Any], follow: dict[str, Any]) -> list[tuple[str, str, str]]:
+    """The issue's targets, each with what was measured and whether it was met.
+
+    Parameters
+    ----------
+    replay, follow
+        The summaries of ``ch7-pre-learnt`` and ``follow-walking``.
+
+    Returns
+    -------
+    list of tuple
+        ``(target, measured, met)``, ``met`` a word: yes, no (by how much) or —.
+    """
+    out: list[tuple[str, str, str]] = []
+
+    def add(target: str, value: float | None, goal: float, above: bool, text: str) -> None:
+        if value is None:
+            out.append((target, NONE, NONE))
+            return
+        ok = value >= goal if above else value <= goal
+        miss = "" if ok else f" (by {abs(value - goal):.3g})"
+        out.append((target, text, "yes" if ok else f"no{miss}"))
+
+    ft, dflt = follow.get("robot-fast-taught"), follow.get("robot-fast-default")
+    if ft:
+        add("the taught displacement's late top share >= 0.9",
+            ft["late_walks_top_share"]["median"], 0.9, True,
+            f"{ft['late_walks_top_share']['median']:.2f}")
+        add("the taught displacement's late time intimate < 1%",
+            ft["late_zones"]["intimate"], 0.01, False,
+            f"{ft['late_zones']['intimate']:.1%}")
+        if "robot_contacts" in ft:
+            add("the taught displacement: no contact the robot caused, any seed",
+                ft["seeds_with_robot_contact"], 0, False,
+                f"{ft['robot_contacts']} on {ft['seeds_with_robot_contact']} seeds")
+    if ft and dflt:
+        share = dflt["late_walks_top_share"]["median"] / max(
+            ft["late_walks_top_share"]["median"], 1e-9)
+        add("the learner (5% clicks, 0-3 s late, 10% wrong): >= 0.8 of the taught late "
+            "top share", share, 0.8, True, f"{share:.2f}")
+        for side in ("left", "right"):
+            comp = dflt[f"walks_to_competence_{side}"]
+            value = comp.get("median") if comp.get("n") else None
+            add(f"the learner competent within 10 walks, {side}",
+                None if value is None else value, 10, False,
+                "none reached" if value is None else f"{value:.0f}")
+        if "robot_contacts" in dflt:
+            add("the learner: no contact the robot caused", dflt["seeds_with_robot_contact"],
+                0, False, f"{dflt['robot_contacts']} on {dflt['seeds_with_robot_contact']} "
+                "seeds")
+    for where in ("ahead-right", "ahead-left"):
+        for mode in ("forward", "backward"):
+            r = replay.get(f"default-{where}-{mode}")
+            if r:
+                add(f"the replay with uwl's default reaches the top, {where}, {mode}",
+                    r["reached_top"], 0.9, True, f"{r['reached_top']:.2f}")
+    return out
+
+
 def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any],
            figures: str) -> str:
     """The page's Markdown, from ``templates/following.md.j2``.
@@ -222,6 +311,8 @@ def render(moves: dict[str, Any], replay: dict[str, Any], follow: dict[str, Any]
         zones=[(ALL_NAMES[a], v["late_zones"]) for a, v in {**arms, **taught}.items()
                if "late_zones" in v],
         anchored="".join(_anchored(follow)), contact_speeds=speeds,
+        targets=targets(replay, follow), companion=COMPANION, slow_person=SLOW_COMPANION,
+        margin=SAFETY_MARGIN_MM, people_rate=PEOPLE_COMMENT_RATE,
         braking_anchored=_braking_anchored(follow),
         settled="/".join(f"{50 * r:g}" for r in _BELIEF["settled"].default if r > 0),
         belief_wrong=_BELIEF["wrong"].default, belief_memory=_BELIEF["memory"].default,

@@ -690,6 +690,16 @@ def run_follow(options: ReproduceOptions) -> dict[str, Any]:
             a["late_bearing_error_rad"] = spread([w["bearing_error_rad"] for w in late])
             a["min_distance_mm"] = spread([min(w["min_distance_mm"] for w in r) for r in rows])
             a["collisions"] = int(sum(w["collisions"] for r in rows for w in r))
+            a["robot_contacts"] = int(sum(w["robot_contacts"] for r in rows for w in r))
+            a["person_contacts"] = int(sum(w["person_contacts"] for r in rows for w in r))
+            a["seeds_with_robot_contact"] = int(sum(
+                any(w["robot_contacts"] for w in r) for r in rows))
+            a["entries"] = {z: {who: int(sum(w["entries"][z][who] for r in rows for w in r))
+                                for who in ("robot", "person")}
+                            for z in ("intimate", "personal")}
+            a["late_following_distance_mm"] = spread([w["following_distance_mm"]
+                                                      for w in late])
+            a["preferred_distance_mm"] = late[0]["preferred_distance_mm"] if late else None
             a["contact_speed_mm_s"] = spread([v for r in rows for w in r
                                               for v in w["contact_speeds_mm_s"]])
             a["still_share"] = spread([w["still_share"] for w in late])
