@@ -62,7 +62,7 @@ from lab.reproduce.common import (
 from plants.pioneer.controller import ControllerParams
 from plants.pioneer.estimation import WindowEstimator, robot_step, rotation
 from plants.pioneer.metrics import measure
-from plants.pioneer.people import COMPANION, SLOW_COMPANION, StandingPerson
+from plants.pioneer.people import COMPANION, SLOW_COMPANION, SocialForceParams, StandingPerson
 from plants.pioneer.plant import (
     PioneerSocialPositioning,
     companion_on,
@@ -340,12 +340,17 @@ SAFETY_MARGIN_MM = 300.0
 estimate's error. Chosen on seeds 100-102 (8 walks, the taught displacement) among 200,
 300 and 400: one contact of the robot's at 200, none at 300, and the top share 0.33, 0.31
 and 0.15."""
+COMPANION_BRAKING = COMPANION.accel + SocialForceParams().pull_max
+"""How hard the companion may slow (mm/s²): their own 1 m/s², and the pull of a robot left
+more than 1.5 m behind, up to 2 m/s², as they wait for it."""
 COMPANION_SAFETY = SafetyParams(margin_mm=SAFETY_MARGIN_MM, turn_rate=COMPANION.turn_rate,
-                                person_decel=COMPANION.accel)
-"""The safety filter behind the companion: the person may stop at their 1 m/s² or walk a
-corner either way at their π/4 rad/s (the robot knows whom it walks with). With the
-corridor walker's π/2 and 2 m/s² instead, on seeds 100-101 with the taught displacement,
-the top share fell from 0.33 to 0.09."""
+                                person_decel=COMPANION_BRAKING)
+"""The safety filter behind the companion: the person may slow at up to 3 m/s² or walk a
+corner either way at their π/4 rad/s (the robot knows whom it walks with). On seeds
+100-101 (40 walks, uwl's default taught by 5% late clicks) the robot caused 5 contacts
+with the companion's 1 m/s² alone, none at 3 m/s²; with the taught displacement (seeds
+100-102, 8 walks) the top share is 0.31 and 0.19. With the corridor walker's π/2 rad/s
+and 2 m/s² instead, on seeds 100-101, the taught displacement's top share was 0.09."""
 PEOPLE_COMMENT_RATE = 0.05
 """The ``-default`` arms' person comments on 5% of steps (the people issue's rate)."""
 PEOPLE_DELAY = ReactionDelay(0.0, 3.0)
@@ -517,7 +522,8 @@ def follow_plant(arm: str, seed: int) -> SocialPositioning:
     if name.startswith("robot-thesis-limits"):
         person = slow_companion_on
         safety = SafetyParams(margin_mm=SAFETY_MARGIN_MM, turn_rate=SLOW_COMPANION.turn_rate,
-                              person_decel=SLOW_COMPANION.accel)
+                              person_decel=SLOW_COMPANION.accel
+                              + SocialForceParams().pull_max)
     if name.endswith("-reacting"):  # the corridor's pace, reacting
         person, safety = reacting_on, SafetyParams(margin_mm=SAFETY_MARGIN_MM)
     if "unaware" in name:  # the corridor walker, who does not see the robot
