@@ -14,8 +14,13 @@ Pioneer (Ch. 7, App. IV-VI), and past the thesis: learning online behind a walki
     ``(900, 900)`` (ahead on the left: it passes them), without and with backward driving
     (7-1).
 ``follow-walking`` (new)
-    The person walks a corridor (0.8-1.4 m/s, turns, stops); the robot learns from its
-    first step, judged by ``ch6-clicks``' simulated person (8.4% of steps, 10% wrong,
+    The person walks a corridor with turns and stops: by default a companion who reacts
+    to the robot at a pace it can follow (:func:`~plants.pioneer.plant.companion_on`,
+    0.6-1.0 m/s, corners at π/4 rad/s), at the thesis's limits a slower one
+    (:func:`~plants.pioneer.plant.slow_companion_on`), and in named rows the corridor's
+    pace (0.8-1.4 m/s, corners at π/2 rad/s) reacting or not; below the emergency stop the
+    robot keeps :data:`SAFETY_MARGIN_MM` from them (:mod:`plants.pioneer.safety`). The
+    robot learns from its first step, judged by ``ch6-clicks``' simulated person (8.4% of steps, 10% wrong,
     progress along the straight route to the wanted place), who sees the robot's true
     moves. The wanted place is behind on the left, ``(-700, 700)`` mm, for 20 walks, then
     behind on the right, ``(-700, -700)``, for 20 more. The same learner seeds,
@@ -303,7 +308,9 @@ arm; the last with an emergency stop that takes the person to brake
 anchored to a belief of the wanted place (:class:`uwl.anchor.GoalAnchor`, radius
 :data:`ANCHOR_RADIUS`), the robot also with the braking stop. (The fast one forwards only
 and both behind a reacting person learnt as little as these on seeds 0 and 1; they run as
-taught arms, which cost a fifth.)"""
+taught arms, which cost a fifth.) The ``-default`` arms run uwl's default as
+``Learner(plant, teacher=person)`` picks it, taught by the people issue's person
+(:data:`PEOPLE_COMMENT_RATE`, :data:`PEOPLE_DELAY`)."""
 REALISED_TARGET_LIMIT = ROBOT_TARGET_LIMIT
 """``target_limit`` of the ``-realised`` arm: targets of at most 100 mm per step (chosen on
 seeds 100-104 among 1, 0.5, 0.3, 0.2 and 0.1; ``docs/choices.md``)."""
