@@ -20,7 +20,8 @@ Pioneer (Ch. 7, App. IV-VI), and past the thesis: learning online behind a walki
     (:func:`~plants.pioneer.plant.slow_companion_on`), and in named rows the corridor's
     pace (0.8-1.4 m/s, corners at π/2 rad/s) reacting or not; below the emergency stop the
     robot keeps :data:`SAFETY_MARGIN_MM` from them (:mod:`plants.pioneer.safety`). The
-    robot learns from its first step, judged by ``ch6-clicks``' simulated person (8.4% of steps, 10% wrong,
+    robot learns from its first step, judged by ``ch6-clicks``' simulated person (8.4% of
+    steps, 10% wrong,
     progress along the straight route to the wanted place), who sees the robot's true
     moves. The wanted place is behind on the left, ``(-700, 700)`` mm, for 20 walks, then
     behind on the right, ``(-700, -700)``, for 20 more. The same learner seeds,
