@@ -8,6 +8,7 @@ One module per concept:
 - :mod:`~plants.pioneer.estimation`: displacements, heading and ``p`` (App. VI);
 - :mod:`~plants.pioneer.controller`: desired speeds (VI-11, VI-12, 7-1), feed-forward;
 - :mod:`~plants.pioneer.loop`: the behaviour loop of 7.3 (no simulation inside);
+- :mod:`~plants.pioneer.safety`: the safety filter below the emergency stop (new);
 - :mod:`~plants.pioneer.people`: a standing person, a corridor walker, and one who reacts
   to the robot (a social force);
 - :mod:`~plants.pioneer.simulation`: the world the loop drives in simulation;
@@ -48,6 +49,7 @@ from plants.pioneer.plant import (
     walking,
 )
 from plants.pioneer.robot import PioneerRobot, Pose, RobotParams
+from plants.pioneer.safety import SafetyFilter, SafetyParams
 from plants.pioneer.sensor import Readings, TetherSensor
 from plants.pioneer.simulation import World
 from plants.pioneer.teacher import SeesTheRobot, TruePositionTeacher
@@ -69,6 +71,8 @@ __all__ = [
     "RobotIO",
     "RobotParams",
     "RunMetrics",
+    "SafetyFilter",
+    "SafetyParams",
     "SeesTheRobot",
     "SocialController",
     "SocialForceParams",
