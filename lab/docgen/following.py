@@ -266,10 +266,12 @@ def targets(replay: dict[str, Any], follow: dict[str, Any]) -> list[tuple[str, s
             "top share", share, 0.8, True, f"{share:.2f}")
         for side in ("left", "right"):
             comp = dflt[f"walks_to_competence_{side}"]
-            value = comp.get("median") if comp.get("n") else None
-            add(f"the learner competent within 10 walks, {side}",
-                None if value is None else value, 10, False,
-                "none reached" if value is None else f"{value:.0f}")
+            value = comp.get("median") if comp and comp.get("n") else None
+            target = f"the learner competent within 10 walks, {side}"
+            if value is None:
+                out.append((target, "no seed reached it", "no"))
+            else:
+                add(target, value, 10, False, f"{value:.0f} (n = {comp['n']})")
         if "robot_contacts" in dflt:
             add("the learner: no contact the robot caused", dflt["seeds_with_robot_contact"],
                 0, False, f"{dflt['robot_contacts']} on {dflt['seeds_with_robot_contact']} "
