@@ -14,8 +14,14 @@ Pioneer (Ch. 7, App. IV-VI), and past the thesis: learning online behind a walki
     ``(900, 900)`` (ahead on the left: it passes them), without and with backward driving
     (7-1).
 ``follow-walking`` (new)
-    The person walks a corridor (0.8-1.4 m/s, turns, stops); the robot learns from its
-    first step, judged by ``ch6-clicks``' simulated person (8.4% of steps, 10% wrong,
+    The person walks a corridor with turns and stops: by default a companion who reacts
+    to the robot at a pace it can follow (:func:`~plants.pioneer.plant.companion_on`,
+    0.6-1.0 m/s, corners at π/4 rad/s), at the thesis's limits a slower one
+    (:func:`~plants.pioneer.plant.slow_companion_on`), and in named rows the corridor's
+    pace (0.8-1.4 m/s, corners at π/2 rad/s) reacting or not; below the emergency stop the
+    robot keeps :data:`SAFETY_MARGIN_MM` from them (:mod:`plants.pioneer.safety`). The
+    robot learns from its first step, judged by ``ch6-clicks``' simulated person (8.4% of
+    steps, 10% wrong,
     progress along the straight route to the wanted place), who sees the robot's true
     moves. The wanted place is behind on the left, ``(-700, 700)`` mm, for 20 walks, then
     behind on the right, ``(-700, -700)``, for 20 more. The same learner seeds,
@@ -49,7 +55,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from lab.reproduce import ReproduceOptions
-from lab.reproduce.clicks import Route, SimulatedPerson
+from lab.reproduce.clicks import COMMENT_RATE, Route, SimulatedPerson
 from lab.reproduce.common import (
     LabBudget,
     rate,
@@ -62,15 +68,18 @@ from lab.reproduce.common import (
 from plants.pioneer.controller import ControllerParams
 from plants.pioneer.estimation import WindowEstimator, robot_step, rotation
 from plants.pioneer.metrics import measure
-from plants.pioneer.people import StandingPerson
+from plants.pioneer.people import COMPANION, SLOW_COMPANION, SocialForceParams, StandingPerson
 from plants.pioneer.plant import (
     PioneerSocialPositioning,
+    companion_on,
     reacting_on,
+    slow_companion_on,
     standing,
     walking,
     walking_on,
 )
 from plants.pioneer.robot import Pose, RobotParams
+from plants.pioneer.safety import SafetyParams
 from plants.pioneer.simulation import World
 from plants.pioneer.teacher import SeesTheRobot
 from plants.preference import Peak, Preference
@@ -80,6 +89,7 @@ from uwl.checks import FloatArray
 from uwl.config import LearnerConfig
 from uwl.controller import Controller
 from uwl.learner import Learner
+from uwl.people import Late, ReactionDelay
 from uwl.recipes import ROBOT_LOOKAHEAD, ROBOT_TARGET_LIMIT, recipe
 from uwl.teacher import RewardTeacher, Teacher
 from uwl.walk import WalkProtocol, draw_starts, held_top, run_walk, run_walks
@@ -195,7 +205,8 @@ def run_moves(options: ReproduceOptions) -> dict[str, Any]:
 def _replay(learner: Learner, backward: bool, seed: int, steps: int, start: tuple[float, float]
             ) -> tuple[PioneerSocialPositioning, list[float]]:
     plant = PioneerSocialPositioning("one-peak", person=standing, seed=seed,
-                                     controller=ControllerParams(backward=backward), trace=True)
+                                     controller=replace(REPLAY_CONTROL, backward=backward),
+                                     trace=True)
     x = np.array(start)
     rewards = []
     for _ in range(steps):
@@ -205,6 +216,12 @@ def _replay(learner: Learner, backward: bool, seed: int, steps: int, start: tupl
     return plant, rewards
 
 
+REPLAY_CONTROL = ControllerParams(tracking=True)
+"""``ch7-pre-learnt``'s controller: the following law within the thesis's limits, which
+turns before it drives and steers round the person (its barrier, ``keep_out_mm``), over
+the safety filter (:mod:`plants.pioneer.safety`). VI-11, which drives at the asked speed
+whatever the heading, circled the goal (0/20 seeds reached the top from ahead on the
+right with uwl's default); the law was chosen on seeds 100-101."""
 PRE_LEARNERS = {"": recipe("without_hindsight").config(), "default-": recipe("default").config()}
 """The learners ``ch7-pre-learnt`` teaches on the ideal plant and replays, by the prefix of
 their replays' names: uwl's default without hindsight (the base the robot's arms were
@@ -237,14 +254,15 @@ def _replays(learner: Learner, prefix: str, seed: int, budget: Budget, folder: P
         plant, rewards = _replay(learner, backward, seed, budget.replay_steps, start)
         assert plant.trace is not None
         t = plant.trace
-        m = measure(t.robot, t.p_true, goal)
+        m = measure(t.robot, t.p_true, goal, person=t.person)
         top = next((i + 1 for i, r in enumerate(rewards) if r >= 1.0), None)
         path = float(np.sum(np.linalg.norm(np.diff(np.array(t.robot)[:, :2], axis=0), axis=1)))
         name = f"{prefix}{where}-{'backward' if backward else 'forward'}"
         metrics[name] = {"steps_to_top": top, "final_error_mm": round(m.final_distance_error_mm, 1),
                          "mean_error_mm": round(m.distance_error_mm, 1),
                          "path_mm": round(path, 1), "min_distance_mm": round(m.min_distance_mm, 1),
-                         "collisions": m.collisions, "jerk_mm_s3": round(m.jerk_mm_s3, 1)}
+                         "collisions": m.collisions, "robot_contacts": m.robot_contacts,
+                         "jerk_mm_s3": round(m.jerk_mm_s3, 1)}
         np.savez_compressed(folder / f"replay-{name}.npz", robot=np.array(t.robot),
                             person=np.array(t.person), p_true=np.array(t.p_true),
                             p_hat=np.array(t.p_hat))
@@ -280,7 +298,8 @@ allowed."""
 # -- follow-walking ----------------------------------------------------------------------------
 LEARNER_ARMS = ("ideal", "robot-thesis-limits", "robot-fast", "ideal-realised",
                 "robot-fast-realised", "robot-fast-braking-realised", "ideal-anchored",
-                "robot-fast-anchored", "robot-fast-braking-anchored")
+                "robot-fast-anchored", "robot-fast-braking-anchored", "ideal-default",
+                "robot-fast-default")
 """The arms that learn: the ideal plant; the robot at the thesis's limits and a fast one,
 both with the following law, the region's wall and the place-holding servo, driving
 backwards when allowed; and the ideal plant and the fast robot again with a learner that
@@ -290,7 +309,9 @@ arm; the last with an emergency stop that takes the person to brake
 anchored to a belief of the wanted place (:class:`uwl.anchor.GoalAnchor`, radius
 :data:`ANCHOR_RADIUS`), the robot also with the braking stop. (The fast one forwards only
 and both behind a reacting person learnt as little as these on seeds 0 and 1; they run as
-taught arms, which cost a fifth.)"""
+taught arms, which cost a fifth.) The ``-default`` arms run uwl's default as
+``Learner(plant, teacher=person)`` picks it, taught by the people issue's person
+(:data:`PEOPLE_COMMENT_RATE`, :data:`PEOPLE_DELAY`)."""
 REALISED_TARGET_LIMIT = ROBOT_TARGET_LIMIT
 """``target_limit`` of the ``-realised`` arm: targets of at most 100 mm per step (chosen on
 seeds 100-104 among 1, 0.5, 0.3, 0.2 and 0.1; ``docs/choices.md``)."""
@@ -307,11 +328,13 @@ displacement's, from the place the servo holds (:meth:`uwl.plant.Plant.step_orig
 Chosen on seeds 100-119 among 0.2 (the learner's target limit, the ideal plant's anchored
 arm's), 0.5 and 1; ``docs/choices.md``."""
 ARM_FORMATS = {"ideal-anchored": 2, "robot-fast-anchored": 3, "robot-fast-braking-anchored": 3}
+# (FOLLOW_FORMAT 4: the safety filter, the companion and the measures of who closed the gap)
 """Per arm, bumped when that arm's computation changes, so that its stored results alone are
 redone (1 when not named)."""
 TAUGHT_ARMS = ("robot-fast-taught", "robot-fast-forward-taught", "robot-fast-reacting-taught",
                "robot-thesis-limits-reacting-taught", "robot-fast-vi11-taught",
-               "robot-fast-braking-taught")
+               "robot-fast-braking-taught", "robot-fast-unaware-taught",
+               "robot-thesis-limits-taught")
 """The arms whose displacement is the taught one, ``y = clip(p* - p̂, ±K)``, in place of the
 learner (nothing learnt): what each robot realises of a perfect behaviour. Their servo
 starts each step from the estimate (no ``hold_place``): the taught displacement is a whole
@@ -320,13 +343,33 @@ seeds 0-7 it halved the fast robot's top share, 0.07 against VI-11's 0.13). ``-v
 with VI-11 and feed-forward, without the wall, the servo or a walk under way: the method
 these protocols used before the following law. ``-braking-`` arms' emergency stop takes the
 person to brake at :data:`BRAKING_PERSON_DECEL` (the others': to keep their velocity)."""
+SAFETY_MARGIN_MM = 300.0
+"""The follow-walking arms' safety margin (mm): CrowdNav's 0.2 m and 0.1 m for the
+estimate's error. Chosen on seeds 100-102 (8 walks, the taught displacement) among 200,
+300 and 400: one contact of the robot's at 200, none at 300, and the top share 0.33, 0.31
+and 0.15."""
+COMPANION_BRAKING = COMPANION.accel + SocialForceParams().pull_max
+"""How hard the companion may slow (mm/s²): their own 1 m/s², and the pull of a robot left
+more than 1.5 m behind, up to 2 m/s², as they wait for it."""
+COMPANION_SAFETY = SafetyParams(margin_mm=SAFETY_MARGIN_MM, turn_rate=COMPANION.turn_rate,
+                                person_decel=COMPANION_BRAKING)
+"""The safety filter behind the companion: the person may slow at up to 3 m/s² or walk a
+corner either way at their π/4 rad/s (the robot knows whom it walks with). On seeds
+100-101 (40 walks, uwl's default taught by 5% late clicks) the robot caused 5 contacts
+with the companion's 1 m/s² alone, none at 3 m/s²; with the taught displacement (seeds
+100-102, 8 walks) the top share is 0.31 and 0.19. With the corridor walker's π/2 rad/s
+and 2 m/s² instead, on seeds 100-101, the taught displacement's top share was 0.09."""
+PEOPLE_COMMENT_RATE = 0.05
+"""The ``-default`` arms' person comments on 5% of steps (the people issue's rate)."""
+PEOPLE_DELAY = ReactionDelay(0.0, 3.0)
+"""...0 to 3 s late, and 10% of their clicks are wrong (``ch6-clicks``' person)."""
 BRAKING_PERSON_DECEL = 2000.0
 """``person_decel`` of the ``-braking-`` arms' emergency stop (mm/s²): what the walker's
 corners, π/2 rad/s at up to 1.3-1.4 m/s, take off their speed along the line to the robot,
 and more than their stops (1 m/s²). Set from the walker's model, not chosen on runs."""
 ARMS = LEARNER_ARMS + TAUGHT_ARMS
 """Every arm of ``follow-walking``."""
-IDEAL_ARMS = ("ideal", "ideal-realised", "ideal-anchored")
+IDEAL_ARMS = ("ideal", "ideal-realised", "ideal-anchored", "ideal-default")
 """The arms on the ideal plant."""
 ROBOT_ARMS = tuple(a for a in ARMS if a not in IDEAL_ARMS)
 
@@ -388,12 +431,18 @@ class SideTeacher(Teacher):
         The plant whose ``preference`` names the side.
     seed
         Seeds each side's person.
+    comment_rate
+        The share of steps each person comments on (``ch6-clicks``' 8.4% by default).
     """
 
-    def __init__(self, plant: SocialPositioning, seed: int):
+    binary = True
+
+    def __init__(self, plant: SocialPositioning, seed: int,
+                 comment_rate: float = COMMENT_RATE):
         self.plant = plant
+        self.comment_rate = comment_rate
         self.persons = {pref.name: SimulatedPerson(Route(pref.name, pref.peaks[0].center),
-                                                   seed=seed + i)
+                                                   comment_rate=comment_rate, seed=seed + i)
                         for i, pref in enumerate((LEFT, RIGHT))}
 
     def _current(self) -> SimulatedPerson:
@@ -442,8 +491,13 @@ def arm_config(arm: str) -> LearnerConfig:
     return recipe("without_hindsight").config()
 
 
-def _person(plant: SocialPositioning, seed: int) -> Teacher:
-    clicks = SideTeacher(plant, seed)
+def _person(plant: SocialPositioning, seed: int, people: bool = False) -> Teacher:
+    """The arm's clicking person; with ``people``, the people issue's: comments on
+    :data:`PEOPLE_COMMENT_RATE` of steps, clicks 0-3 s late (:class:`uwl.people.Late`)."""
+    clicks: Teacher = SideTeacher(plant, seed)
+    if people:
+        clicks = Late(SideTeacher(plant, seed, PEOPLE_COMMENT_RATE), PEOPLE_DELAY,
+                      plant.dt, seed=seed)
     return SeesTheRobot(clicks, plant) if isinstance(plant, PioneerSocialPositioning) else clicks
 
 
@@ -464,22 +518,34 @@ def follow_plant(arm: str, seed: int) -> SocialPositioning:
     """
     if arm in IDEAL_ARMS:
         return SocialPositioning(LEFT)
-    name = arm.removesuffix("-taught").removesuffix("-realised").removesuffix("-anchored")
+    name = arm
+    for tail in ("-taught", "-realised", "-anchored", "-default"):
+        name = name.removesuffix(tail)
     robot = FAST_ROBOT if "fast" in name else RobotParams()
     control = FAST_TRACKING if "fast" in name else THESIS_TRACKING
     if "forward" in name:
         control = replace(control, backward=False)
-    react = name.endswith("reacting")
+    person: Any = companion_on  # by default, a companion who reacts to the robot
+    safety = COMPANION_SAFETY
+    if name.startswith("robot-thesis-limits"):
+        person = slow_companion_on
+        safety = SafetyParams(margin_mm=SAFETY_MARGIN_MM, turn_rate=SLOW_COMPANION.turn_rate,
+                              person_decel=SLOW_COMPANION.accel
+                              + SocialForceParams().pull_max)
+    if name.endswith("-reacting"):  # the corridor's pace, reacting
+        person, safety = reacting_on, SafetyParams(margin_mm=SAFETY_MARGIN_MM)
+    if "unaware" in name:  # the corridor walker, who does not see the robot
+        person, safety = walking_on, SafetyParams(margin_mm=SAFETY_MARGIN_MM)
     person_decel = BRAKING_PERSON_DECEL if "braking" in name else 0.0
     if name == "robot-fast-vi11":  # the method before the following law
         return PioneerSocialPositioning(LEFT, person=walking, seed=seed, robot=robot,
                                         controller=FAST_CONTROL, trace=True,
-                                        odometry=ODOMETRY)
-    return PioneerSocialPositioning(LEFT, person=reacting_on if react else walking_on,
+                                        odometry=ODOMETRY, safety=None)
+    return PioneerSocialPositioning(LEFT, person=person,
                                     seed=seed, robot=robot, controller=control, trace=True,
                                     walls=True, odometry=ODOMETRY, servo_gain=SERVO_GAIN,
                                     hold_place=not arm.endswith("-taught"),
-                                    person_decel=person_decel)
+                                    person_decel=person_decel, safety=safety)
 
 
 def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
@@ -491,14 +557,17 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
     (:class:`uwl.anchor.GoalAnchor`)."""
     plant = follow_plant(arm, seed)
     learner: Controller
+    people = arm.endswith("-default")
+    teacher = _person(plant, seed, people)
     if arm.endswith("-taught"):
         learner = TaughtDisplacement(plant)
+    elif people and config is None:  # uwl's default for the person it is taught by
+        learner = Learner(plant, teacher=teacher, seed=seed)
     else:
         learner = Learner(plant, config or arm_config(arm), seed=seed)
         if arm.endswith("-anchored"):
             step = None if arm in IDEAL_ARMS else ROBOT_ANCHOR_STEP
             learner = GoalAnchor(learner, radius=ANCHOR_RADIUS, step=step)
-    teacher = _person(plant, seed)
     starts = draw_starts(plant, budget.walks, budget.slope_starts, seed)
     walks: list[dict[str, Any]] = []
     est_error: list[float] = []
@@ -533,8 +602,12 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
             "regret": round(float(np.sum(1.0 - np.asarray(true_r))), 3)}
         if robot is not None and robot.trace is not None:
             t = robot.trace
-            m = measure(t.robot, t.p_true, goal)
-            row.update({"distance_error_mm": round(m.distance_error_mm, 1),
+            m = measure(t.robot, t.p_true, goal, person=t.person)
+            row.update({"robot_contacts": m.robot_contacts,
+                        "person_contacts": m.person_contacts, "entries": m.entries,
+                        "following_distance_mm": round(m.following_distance_mm, 1),
+                        "preferred_distance_mm": round(m.preferred_distance_mm, 1),
+                        "distance_error_mm": round(m.distance_error_mm, 1),
                         "bearing_error_rad": round(m.bearing_error_rad, 4),
                         "zones": {k: round(v, 4) for k, v in m.zones.items()},
                         "min_distance_mm": round(m.min_distance_mm, 1),
@@ -560,7 +633,7 @@ def follow_arm(arm: str, seed: int, budget: Budget, folder: Path,
             if est_error else None}
 
 
-FOLLOW_FORMAT = 3
+FOLLOW_FORMAT = 4
 """Bumped when an arm's computation changes, so that its stored results are redone."""
 
 
@@ -631,6 +704,16 @@ def run_follow(options: ReproduceOptions) -> dict[str, Any]:
             a["late_bearing_error_rad"] = spread([w["bearing_error_rad"] for w in late])
             a["min_distance_mm"] = spread([min(w["min_distance_mm"] for w in r) for r in rows])
             a["collisions"] = int(sum(w["collisions"] for r in rows for w in r))
+            a["robot_contacts"] = int(sum(w["robot_contacts"] for r in rows for w in r))
+            a["person_contacts"] = int(sum(w["person_contacts"] for r in rows for w in r))
+            a["seeds_with_robot_contact"] = int(sum(
+                any(w["robot_contacts"] for w in r) for r in rows))
+            a["entries"] = {z: {who: int(sum(w["entries"][z][who] for r in rows for w in r))
+                                for who in ("robot", "person")}
+                            for z in ("intimate", "personal")}
+            a["late_following_distance_mm"] = spread([w["following_distance_mm"]
+                                                      for w in late])
+            a["preferred_distance_mm"] = late[0]["preferred_distance_mm"] if late else None
             a["contact_speed_mm_s"] = spread([v for r in rows for w in r
                                               for v in w["contact_speeds_mm_s"]])
             a["still_share"] = spread([w["still_share"] for w in late])
