@@ -239,17 +239,20 @@ def choose(cfg: LearnerConfig, plant: Plant) -> list[Choice]:
             choices.append(Choice(part, False, "not asked for"))
             continue
         missing = unmet(part.needs, cfg, plant)
-        given = tuple((f, getattr(cfg, f)) for f in part.fields
-                      if getattr(cfg, f) != getattr(_DEFAULT, f))
-        choices.append(Choice(part, not missing, "; ".join(missing), given))
+        choices.append(Choice(part, not missing, "; ".join(missing), _given(part, cfg)))
     return choices
+
+
+def _given(part: Part, cfg: LearnerConfig) -> tuple[tuple[str, Any], ...]:
+    """The part's fields that ``cfg`` sets away from uwl's default, with their values."""
+    return tuple((f, getattr(cfg, f)) for f in part.fields
+                 if getattr(cfg, f) != getattr(_DEFAULT, f))
 
 
 def asked_by_name(part: Part, cfg: LearnerConfig) -> bool:
     """Whether ``cfg`` asks for ``part`` by name: it runs under ``cfg`` and one of its
     fields is set away from uwl's default (a part on by default is not asked for)."""
-    return part.asked(cfg) and any(getattr(cfg, f) != getattr(_DEFAULT, f)
-                                   for f in part.fields)
+    return part.asked(cfg) and bool(_given(part, cfg))
 
 
 def refuse_unmet(cfg: LearnerConfig, plant: Plant, teacher: Teacher | None = None) -> None:
